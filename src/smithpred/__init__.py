@@ -1,0 +1,50 @@
+"""smithpred — Smith-predictor controllers for integrating plants with dead time and flexible modes.
+
+The method of Taşdelen (Bilkent, 2013), with exact time delays: see README.md.
+"""
+
+from importlib.metadata import PackageNotFoundError, version
+
+from . import errors
+from .lti import (
+    DelayLTI,
+    append,
+    as_delay_lti,
+    connect,
+    delay,
+    feedback,
+    from_control,
+    gain,
+    hstack,
+    invert,
+    parallel,
+    series,
+    ss,
+    tf,
+    vstack,
+)
+
+try:
+    __version__ = version("smithpred")
+except PackageNotFoundError:  # pragma: no cover - running from a source tree
+    __version__ = "0.0.0"
+
+__all__ = [
+    "DelayLTI",
+    "__version__",
+    "append",
+    "as_delay_lti",
+    "connect",
+    "delay",
+    "errors",
+    "feedback",
+    "from_control",
+    "gain",
+    "hstack",
+    "invert",
+    "parallel",
+    "series",
+    "ss",
+    "tf",
+    "vstack",
+]

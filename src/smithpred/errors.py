@@ -1,0 +1,74 @@
+"""Typed exceptions and warnings of smithpred.
+
+Every error names the parameter, the value received and what is allowed, and subclasses the
+built-in exception a caller would expect (``ValueError`` for bad values, ``TypeError`` for
+unsupported operations), so ``except ValueError`` keeps working.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+__all__ = [
+    "SmithPredError",
+    "InvalidParameterError",
+    "DimensionMismatchError",
+    "IllPosedLoopError",
+    "IllConditionedError",
+    "UnsupportedOperationError",
+    "InvalidSystemError",
+    "ModellingAssumptionWarning",
+]
+
+
+def _short(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 80 else text[:77] + "..."
+
+
+class SmithPredError(Exception):
+    """Base class of every error raised by smithpred."""
+
+
+class InvalidParameterError(SmithPredError, ValueError):
+    """A parameter has a value outside what is allowed.
+
+    Parameters
+    ----------
+    name : str
+        The parameter's name as the caller wrote it (e.g. ``"tau"``, ``"plant.modes[1].zeta"``).
+    value : object
+        The value received.
+    allowed : str
+        What is allowed, in words (e.g. ``"must be finite and >= 0"``).
+    """
+
+    def __init__(self, name: str, value: Any, allowed: str) -> None:
+        self.name = name
+        self.value = value
+        self.allowed = allowed
+        super().__init__(f"{name} = {_short(value)}: {allowed}")
+
+
+class DimensionMismatchError(SmithPredError, ValueError):
+    """Shapes or numbers of inputs/outputs do not fit together."""
+
+
+class IllPosedLoopError(SmithPredError, ValueError):
+    """A delay-free algebraic loop cannot be solved (``I - D K`` is singular)."""
+
+
+class IllConditionedError(SmithPredError, ValueError):
+    """A linear solve is too ill-conditioned for its result to be trusted."""
+
+
+class UnsupportedOperationError(SmithPredError, TypeError):
+    """The operation is not defined for this kind of system (e.g. inverting a delay)."""
+
+
+class InvalidSystemError(SmithPredError, TypeError):
+    """An argument that should be a system (or a scalar/matrix gain) is not one."""
+
+
+class ModellingAssumptionWarning(UserWarning):
+    """Parameters break a modelling assumption of the thesis but are still usable."""

@@ -1,0 +1,228 @@
+"""Constructors of :class:`~smithpred.lti.system.DelayLTI`: ``tf``, ``ss``, ``delay``, conversions."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ..errors import (
+    DimensionMismatchError,
+    InvalidParameterError,
+    InvalidSystemError,
+)
+from .system import DelayLTI
+
+__all__ = ["ss", "tf", "delay", "gain", "from_control", "as_delay_lti"]
+
+
+def _rational(a, b, c, d, input_names=None, output_names=None) -> DelayLTI:
+    n = a.shape[0]
+    ny, nu = d.shape
+    return DelayLTI(
+        A=a,
+        B1=b,
+        B2=np.zeros((n, 0)),
+        C1=c,
+        C2=np.zeros((0, n)),
+        D11=d,
+        D12=np.zeros((ny, 0)),
+        D21=np.zeros((0, nu)),
+        D22=np.zeros((0, 0)),
+        tau=np.zeros(0),
+        input_names=input_names,
+        output_names=output_names,
+    )
+
+
+def _finite(name: str, value: Any) -> np.ndarray:
+    try:
+        arr = np.array(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise InvalidParameterError(name, value, "must be an array of real numbers") from exc
+    if not np.all(np.isfinite(arr)):
+        raise InvalidParameterError(name, value, "every entry must be finite")
+    return arr
+
+
+def gain(k: Any, input_names: Any = None, output_names: Any = None) -> DelayLTI:
+    """A static gain (scalar or matrix) as a DelayLTI."""
+    d = np.atleast_2d(_finite("gain", k))
+    if d.ndim != 2:
+        raise DimensionMismatchError(f"a gain must be a scalar or a matrix; got shape {d.shape}")
+    return _rational(
+        np.zeros((0, 0)), np.zeros((0, d.shape[1])), np.zeros((d.shape[0], 0)), d,
+        input_names, output_names,
+    )
+
+
+def ss(A: Any, B: Any, C: Any, D: Any, input_names: Any = None, output_names: Any = None) -> DelayLTI:
+    """Rational state-space system ``x' = A x + B u, y = C x + D u``.
+
+    Parameters
+    ----------
+    A, B, C, D : array_like
+        Real matrices (scalars are accepted for SISO first-order systems).
+    input_names, output_names : sequence of str, optional
+
+    Examples
+    --------
+    >>> import smithpred as sp
+    >>> sp.ss(-1.0, 1.0, 1.0, 0.0).evaluate(0.0)
+    (1+0j)
+    """
+    a = np.atleast_2d(_finite("A", A))
+    if a.size == 0:
+        a = np.zeros((0, 0))
+    n = a.shape[0]
+    if a.shape != (n, n):
+        raise DimensionMismatchError(f"A must be square; got shape {a.shape}")
+    d = np.atleast_2d(_finite("D", D))
+    ny, nu = d.shape
+    b = _shaped("B", B, (n, nu))
+    c = _shaped("C", C, (ny, n))
+    return _rational(a, b, c, d, input_names, output_names)
+
+
+def _shaped(name: str, value: Any, shape: tuple[int, int]) -> np.ndarray:
+    arr = _finite(name, value)
+    if arr.size != shape[0] * shape[1] or (arr.ndim == 2 and arr.shape != shape):
+        raise DimensionMismatchError(f"{name} must have shape {shape}; got {arr.shape}")
+    return arr.reshape(shape)
+
+
+def _siso_tf(num: np.ndarray, den: np.ndarray) -> DelayLTI:
+    num = np.trim_zeros(np.atleast_1d(num).astype(float), "f")
+    den = np.trim_zeros(np.atleast_1d(den).astype(float), "f")
+    if den.size == 0:
+        raise InvalidParameterError("den", den.tolist(), "the denominator must not be zero")
+    if num.size == 0:
+        return gain(0.0)
+    if num.size > den.size:
+        raise InvalidParameterError(
+            "num", num.tolist(),
+            f"improper transfer function (numerator degree {num.size - 1} > denominator degree "
+            f"{den.size - 1}); smithpred systems must be proper",
+        )
+    num, den = num / den[0], den / den[0]
+    n = den.size - 1
+    num = np.concatenate([np.zeros(den.size - num.size), num])
+    d = num[0]
+    if n == 0:
+        return gain(d)
+    # Observable canonical form, balanced afterwards by scipy for conditioning.
+    a = np.zeros((n, n))
+    a[:, 0] = -den[1:]
+    a[:-1, 1:] = np.eye(n - 1)
+    b = (num[1:] - d * den[1:]).reshape(n, 1)
+    c = np.zeros((1, n))
+    c[0, 0] = 1.0
+    return _balanced(a, b, c, np.array([[d]]))
+
+
+def _balanced(a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray) -> DelayLTI:
+    """Diagonal similarity balancing of (A, B, C) (scipy's ``matrix_balance``)."""
+    from scipy.linalg import matrix_balance
+
+    n = a.shape[0]
+    m = np.zeros((n + c.shape[0], n + b.shape[1]))
+    m[:n, :n], m[:n, n:], m[n:, :n] = a, b, c
+    _, (scale, _perm) = matrix_balance(m, permute=False, separate=True)
+    t = scale[:n]
+    return _rational(a / t[:, None] * t[None, :], b / t[:, None], c * t[None, :], d)
+
+
+def tf(num: Any, den: Any, input_names: Any = None, output_names: Any = None) -> DelayLTI:
+    """Rational transfer function from polynomial coefficients (descending powers).
+
+    ``num`` and ``den`` are 1-D for SISO systems, or nested lists ``num[i][j]``, ``den[i][j]`` for
+    an ``ny × nu`` transfer matrix. Realised in state space (no polynomial products).
+
+    Examples
+    --------
+    >>> import smithpred as sp
+    >>> C0 = sp.tf([2.2, 1], [1, -0.2])
+    >>> C0.evaluate(0.0)
+    (-5+0j)
+    """
+    if _is_nested(num) or _is_nested(den):
+        if not (_is_nested(num) and _is_nested(den)):
+            raise DimensionMismatchError("num and den must both be nested for a transfer matrix")
+        if len(num) != len(den) or any(len(r) != len(q) for r, q in zip(num, den, strict=True)):
+            raise DimensionMismatchError("num and den must have the same nesting shape")
+        from .algebra import hstack, vstack
+
+        rows = [hstack([_siso_tf(_finite("num", n_), _finite("den", d_)) for n_, d_ in
+                        zip(rn, rd, strict=True)]) for rn, rd in zip(num, den, strict=True)]
+        sys = vstack(rows)
+    else:
+        sys = _siso_tf(_finite("num", num), _finite("den", den))
+    return sys.with_names(input_names, output_names) if (input_names or output_names) else sys
+
+
+def _is_nested(x: Any) -> bool:
+    return isinstance(x, (list, tuple)) and len(x) > 0 and isinstance(x[0], (list, tuple))
+
+
+def delay(tau: float) -> DelayLTI:
+    """The exact delay ``e^(-tau s)``; ``tau = 0`` gives the unit gain.
+
+    Examples
+    --------
+    >>> import smithpred as sp
+    >>> sp.delay(0.2).delays
+    (0.2,)
+    """
+    try:
+        t = float(tau)
+    except (TypeError, ValueError) as exc:
+        raise InvalidParameterError("tau", tau, "must be a real number >= 0") from exc
+    if not np.isfinite(t) or t < 0:
+        raise InvalidParameterError("tau", tau, "must be finite and >= 0")
+    if t == 0:
+        return gain(1.0)
+    z = np.zeros
+    return DelayLTI(
+        A=z((0, 0)), B1=z((0, 1)), B2=z((0, 1)), C1=z((1, 0)), C2=z((1, 0)),
+        D11=z((1, 1)), D12=np.ones((1, 1)), D21=np.ones((1, 1)), D22=z((1, 1)), tau=[t],
+    )
+
+
+def from_control(sys: Any) -> DelayLTI:
+    """A DelayLTI from a python-control ``StateSpace`` or ``TransferFunction`` (continuous-time)."""
+    import control
+
+    if isinstance(sys, DelayLTI):
+        return sys
+    if isinstance(sys, (control.StateSpace, control.TransferFunction)):
+        if not control.isctime(sys, strict=False):
+            raise InvalidSystemError(f"only continuous-time systems are supported; got dt={sys.dt}")
+    if isinstance(sys, control.StateSpace):
+        return _rational(
+            np.asarray(sys.A, float), np.asarray(sys.B, float), np.asarray(sys.C, float),
+            np.asarray(sys.D, float),
+        )
+    if isinstance(sys, control.TransferFunction):
+        nums, dens = sys.num, sys.den
+        rows = [[_siso_tf(np.asarray(nums[i][j], float), np.asarray(dens[i][j], float))
+                 for j in range(sys.ninputs)] for i in range(sys.noutputs)]
+        if sys.ninputs == 1 and sys.noutputs == 1:
+            return rows[0][0]
+        from .algebra import hstack, vstack
+
+        return vstack([hstack(r) for r in rows])
+    raise InvalidSystemError(
+        f"expected a smithpred DelayLTI, a python-control StateSpace/TransferFunction or a "
+        f"number/matrix; got {type(sys).__name__}"
+    )
+
+
+def as_delay_lti(x: Any) -> DelayLTI:
+    """Coerce a system-like value (DelayLTI, python-control object, scalar, matrix) to DelayLTI."""
+    if isinstance(x, DelayLTI):
+        return x
+    if isinstance(x, (int, float, np.integer, np.floating)) or (
+        isinstance(x, (np.ndarray, list, tuple)) and np.asarray(x).dtype.kind in "biuf"
+    ):
+        return gain(x)
+    return from_control(x)

@@ -1,0 +1,92 @@
+"""Rational (Padé) approximation of the delays of a DelayLTI (an implementation, on request)."""
+
+from __future__ import annotations
+
+from math import factorial
+from typing import Any
+
+import numpy as np
+
+from ..errors import InvalidParameterError
+from .system import DelayLTI
+
+__all__ = ["pade_coefficients", "pade_delay", "pade_system"]
+
+
+def pade_coefficients(tau: float, order: int) -> tuple[np.ndarray, np.ndarray]:
+    """Numerator and denominator (descending powers of s) of the (n, n) Padé approximant.
+
+    ``e^(-tau s) ≈ N(s)/D(s)`` with ``D(s) = Σ_k c_k (tau s)^k``,
+    ``c_k = (2n-k)! n! / ((2n)! k! (n-k)!)`` and ``N(s) = D(-s)``.
+
+    Examples
+    --------
+    >>> num, den = pade_coefficients(0.2, 2)
+    >>> [round(float(x), 12) for x in den / den[-1]]
+    [0.003333333333, 0.1, 1.0]
+    """
+    n = _order(order, "order")
+    k = np.arange(n + 1)
+    c = np.array([factorial(2 * n - i) * factorial(n) / (factorial(2 * n) * factorial(i)
+                  * factorial(n - i)) for i in k])
+    den = (c * float(tau) ** k)[::-1]
+    num = (c * (-float(tau)) ** k)[::-1]
+    return num, den
+
+
+def _order(order: Any, name: str) -> int:
+    if not isinstance(order, (int, np.integer)) or isinstance(order, bool) or order < 0:
+        raise InvalidParameterError(name, order, "must be an integer >= 0")
+    return int(order)
+
+
+def pade_delay(tau: float, order: int) -> DelayLTI:
+    """State-space realisation of the (n, n) Padé approximant of ``e^(-tau s)``.
+
+    Realised in the scaled variable ``σ = tau s`` (coefficients of order one) and scaled back, so
+    high orders stay well conditioned.
+    """
+    from .construct import _siso_tf, gain
+
+    n = _order(order, "order")
+    if n == 0:
+        return gain(1.0)
+    num, den = pade_coefficients(1.0, n)
+    unit = _siso_tf(num, den)
+    t = float(tau)
+    return DelayLTI(
+        A=unit.A / t, B1=unit.B1 / t, B2=unit.B2, C1=unit.C1, C2=unit.C2, D11=unit.D11,
+        D12=unit.D12, D21=unit.D21, D22=unit.D22, tau=unit.tau,
+    )
+
+
+def pade_system(sys: DelayLTI, order: Any = 2):
+    """``sys`` with each delay replaced by its Padé approximant, as a ``control.StateSpace``."""
+    import control
+
+    from .algebra import append, select, static_feedback
+
+    orders = [order] * sys.ndelays if np.ndim(order) == 0 else list(order)
+    if len(orders) != sys.ndelays:
+        raise InvalidParameterError(
+            "order", order, f"give one order or one per delay ({sys.ndelays} delays)"
+        )
+    orders = [_order(o, f"order[{i}]") for i, o in enumerate(orders)]
+    nu, ny, nw = sys.ninputs, sys.noutputs, sys.ndelays
+    rational = DelayLTI(
+        A=sys.A, B1=np.hstack([sys.B1, sys.B2]), B2=np.zeros((sys.nstates, 0)),
+        C1=np.vstack([sys.C1, sys.C2]), C2=np.zeros((0, sys.nstates)),
+        D11=np.block([[sys.D11, sys.D12], [sys.D21, sys.D22]]), D12=np.zeros((ny + nw, 0)),
+        D21=np.zeros((0, nu + nw)), D22=np.zeros((0, 0)), tau=[],
+    )
+    if nw:
+        blocks = append(rational, *[pade_delay(t, o) for t, o in zip(sys.tau, orders, strict=True)])
+        # rational inputs [u; w], outputs [y; z]; Padé inputs z, outputs w.
+        K = np.zeros((nu + 2 * nw, ny + 2 * nw))
+        K[nu:nu + nw, ny + nw:] = np.eye(nw)  # w <- Padé outputs
+        K[nu + nw:, ny:ny + nw] = np.eye(nw)  # Padé inputs <- z
+        closed = static_feedback(blocks, K)
+        rational = select(closed, list(range(ny)), list(range(nu)))
+    else:
+        rational = select(rational, list(range(ny)), list(range(nu)))
+    return control.ss(rational.A, rational.B1, rational.C1, rational.D11)

@@ -1,0 +1,417 @@
+"""The one system type of smithpred: a rational state space closed by exact delays (LFT form).
+
+A :class:`DelayLTI` is the rational system
+
+.. math::
+
+    \\dot x = A x + B_1 u + B_2 w,\\quad y = C_1 x + D_{11} u + D_{12} w,\\quad
+    z = C_2 x + D_{21} u + D_{22} w,
+
+closed by :math:`w_i(t) = z_i(t - \\tau_i)`. Its transfer matrix is
+
+.. math::
+
+    G(s) = P_{11}(s) + P_{12}(s)\\,\\Delta(s)\\,(I - P_{22}(s)\\Delta(s))^{-1} P_{21}(s),\\quad
+    \\Delta(s) = \\mathrm{diag}(e^{-s\\tau_i}),
+
+which is exact for any block diagram with delays inside loops (``../shared/design/MATH.md`` §1).
+A rational system is a DelayLTI with no delays.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..errors import DimensionMismatchError, InvalidParameterError, UnsupportedOperationError
+
+__all__ = ["DelayLTI"]
+
+_MATRICES = ("A", "B1", "B2", "C1", "C2", "D11", "D12", "D21", "D22")
+
+
+def _as_matrix(name: str, value: Any, shape: tuple[int, int]) -> np.ndarray:
+    arr = np.array(value, dtype=float, copy=True)
+    if arr.size == 0:
+        arr = np.zeros(shape)
+    if arr.ndim != 2 or arr.shape != shape:
+        raise DimensionMismatchError(
+            f"{name} has shape {arr.shape}; the other matrices require {shape}"
+        )
+    if not np.all(np.isfinite(arr)):
+        raise InvalidParameterError(name, arr, "every entry must be finite")
+    arr.setflags(write=False)
+    return arr
+
+
+def _names(kind: str, names: Any, count: int) -> tuple[str, ...] | None:
+    if names is None:
+        return None
+    if isinstance(names, str):
+        names = (names,)
+    names = tuple(str(n) for n in names)
+    if len(names) != count:
+        raise DimensionMismatchError(f"{kind} names {names} given for {count} {kind}s")
+    if len(set(names)) != len(names):
+        raise InvalidParameterError(f"{kind}_names", names, "names must be distinct")
+    return names
+
+
+@dataclass(frozen=True, eq=False)
+class DelayLTI:
+    """Linear time-invariant system with exact internal delays (LFT form).
+
+    Build systems with :func:`smithpred.tf`, :func:`smithpred.ss`, :func:`smithpred.delay` and
+    :meth:`DelayLTI.from_control`, and combine them with ``+``, ``-``, ``*``,
+    :func:`smithpred.feedback`, indexing and stacking; the constructor itself checks shapes.
+
+    Parameters
+    ----------
+    A, B1, B2, C1, C2, D11, D12, D21, D22 : array_like
+        Blocks of the rational part (see the module docstring). ``B2``, ``C2``, ``D12``,
+        ``D21``, ``D22`` have one column/row per delay.
+    tau : array_like
+        Delays in seconds, each finite and > 0.
+    input_names, output_names : sequence of str, optional
+        Signal names; used for display and for indexing by name.
+
+    Examples
+    --------
+    >>> import smithpred as sp
+    >>> G = sp.tf([20], [1, 0]) * sp.delay(0.2)
+    >>> G.delays
+    (0.2,)
+    >>> abs(G.evaluate(1j * 20.0))
+    1.0
+    """
+
+    A: np.ndarray
+    B1: np.ndarray
+    B2: np.ndarray
+    C1: np.ndarray
+    C2: np.ndarray
+    D11: np.ndarray
+    D12: np.ndarray
+    D21: np.ndarray
+    D22: np.ndarray
+    tau: np.ndarray
+    input_names: tuple[str, ...] | None = field(default=None)
+    output_names: tuple[str, ...] | None = field(default=None)
+
+    def __post_init__(self) -> None:
+        tau = np.array(self.tau, dtype=float, copy=True).reshape(-1)
+        if not np.all(np.isfinite(tau)) or np.any(tau <= 0):
+            raise InvalidParameterError("tau", tau.tolist(), "every delay must be finite and > 0")
+        tau.setflags(write=False)
+        object.__setattr__(self, "tau", tau)
+        nw = tau.size
+        a = np.array(self.A, dtype=float)
+        n = a.shape[0] if a.size else 0
+        d11 = np.atleast_2d(np.array(self.D11, dtype=float))
+        ny, nu = d11.shape
+        shapes = {
+            "A": (n, n),
+            "B1": (n, nu),
+            "B2": (n, nw),
+            "C1": (ny, n),
+            "C2": (nw, n),
+            "D11": (ny, nu),
+            "D12": (ny, nw),
+            "D21": (nw, nu),
+            "D22": (nw, nw),
+        }
+        for name in _MATRICES:
+            object.__setattr__(self, name, _as_matrix(name, getattr(self, name), shapes[name]))
+        object.__setattr__(self, "input_names", _names("input", self.input_names, nu))
+        object.__setattr__(self, "output_names", _names("output", self.output_names, ny))
+
+    # ------------------------------------------------------------------ sizes and properties
+    @property
+    def nstates(self) -> int:
+        """Number of states of the rational part."""
+        return self.A.shape[0]
+
+    @property
+    def ninputs(self) -> int:
+        """Number of external inputs."""
+        return self.D11.shape[1]
+
+    @property
+    def noutputs(self) -> int:
+        """Number of external outputs."""
+        return self.D11.shape[0]
+
+    @property
+    def ndelays(self) -> int:
+        """Number of internal delays."""
+        return self.tau.size
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """``(noutputs, ninputs)``."""
+        return self.D11.shape
+
+    @property
+    def delays(self) -> tuple[float, ...]:
+        """The internal delays in seconds."""
+        return tuple(float(t) for t in self.tau)
+
+    @property
+    def is_rational(self) -> bool:
+        """True when the system has no delays."""
+        return self.ndelays == 0
+
+    @property
+    def is_siso(self) -> bool:
+        """True for one input and one output."""
+        return self.shape == (1, 1)
+
+    def rational_part(self):
+        """The rational part P as a ``control.StateSpace``.
+
+        Inputs are ``[u; w]`` and outputs ``[y; z]``; closing ``w_i(t) = z_i(t - tau_i)`` gives
+        the system.
+        """
+        import control
+
+        b = np.hstack([self.B1, self.B2])
+        c = np.vstack([self.C1, self.C2])
+        d = np.block([[self.D11, self.D12], [self.D21, self.D22]])
+        return control.ss(self.A, b, c, d)
+
+    def to_control(self):
+        """The system as a ``control.StateSpace``; only for rational systems.
+
+        Raises
+        ------
+        UnsupportedOperationError
+            If the system has delays (use :meth:`pade` for a rational approximation).
+        """
+        if not self.is_rational:
+            raise UnsupportedOperationError(
+                f"the system has {self.ndelays} delay(s) {self.delays}; python-control has no "
+                "exact delays: use .pade(order) for a rational approximation"
+            )
+        import control
+
+        return control.ss(self.A, self.B1, self.C1, self.D11)
+
+    def to_tf(self):
+        """The system as a ``control.TransferFunction`` (rational systems only)."""
+        import control
+
+        return control.tf(self.to_control())
+
+    def with_names(self, inputs: Any = None, outputs: Any = None) -> DelayLTI:
+        """A copy with the given signal names (``None`` keeps the current ones)."""
+        from dataclasses import replace
+
+        return replace(
+            self,
+            input_names=self.input_names if inputs is None else inputs,
+            output_names=self.output_names if outputs is None else outputs,
+        )
+
+    # ------------------------------------------------------------------ evaluation
+    def evaluate(self, s: Any) -> np.ndarray:
+        """Exact transfer matrix at complex points ``s``.
+
+        Parameters
+        ----------
+        s : complex or array_like of complex
+            Evaluation points (a 1-D array, or a scalar).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape ``(len(s),)`` for SISO systems and ``(ny, nu, len(s))`` otherwise; a scalar
+            ``s`` gives a complex number (SISO) or an ``(ny, nu)`` array.
+        """
+        scalar = np.ndim(s) == 0
+        pts = np.atleast_1d(np.asarray(s, dtype=complex)).reshape(-1)
+        if not np.all(np.isfinite(pts)):
+            raise InvalidParameterError("s", s, "evaluation points must be finite")
+        g = self._evaluate(pts)  # (len, ny, nu)
+        if self.is_siso:
+            out = g[:, 0, 0]
+            return complex(out[0]) if scalar else out
+        out = np.moveaxis(g, 0, -1)
+        return out[..., 0] if scalar else out
+
+    def frequency_response(self, omega: Any) -> np.ndarray:
+        """Exact frequency response at the angular frequencies ``omega`` (rad/s).
+
+        Returns shape ``(len(omega),)`` for SISO systems and ``(ny, nu, len(omega))`` otherwise.
+
+        Examples
+        --------
+        >>> import numpy as np, smithpred as sp
+        >>> w = np.array([1.0, 10.0])
+        >>> np.allclose(sp.delay(0.5).frequency_response(w), np.exp(-0.5j * w))
+        True
+        """
+        w = np.atleast_1d(np.asarray(omega, dtype=float)).reshape(-1)
+        if not np.all(np.isfinite(w)):
+            raise InvalidParameterError("omega", omega, "frequencies must be finite")
+        return self.evaluate(1j * w)
+
+    __call__ = evaluate
+
+    def _evaluate(self, pts: np.ndarray) -> np.ndarray:
+        """Transfer matrix at each point: array ``(len(pts), ny, nu)``."""
+        n, nu, ny, nw = self.nstates, self.ninputs, self.noutputs, self.ndelays
+        b = np.hstack([self.B1, self.B2])
+        c = np.vstack([self.C1, self.C2])
+        d = np.block([[self.D11, self.D12], [self.D21, self.D22]])
+        p = np.broadcast_to(d.astype(complex), (pts.size, ny + nw, nu + nw)).copy()
+        if n:
+            m = pts[:, None, None] * np.eye(n) - self.A
+            p += c @ np.linalg.solve(m, np.broadcast_to(b, (pts.size, n, nu + nw)))
+        if nw == 0:
+            return p
+        p11, p12 = p[:, :ny, :nu], p[:, :ny, nu:]
+        p21, p22 = p[:, ny:, :nu], p[:, ny:, nu:]
+        delta = np.exp(-pts[:, None] * self.tau[None, :])  # (len, nw)
+        lhs = np.eye(nw) - p22 * delta[:, None, :]
+        return p11 + (p12 * delta[:, None, :]) @ np.linalg.solve(lhs, p21)
+
+    def poles_rational(self) -> np.ndarray:
+        """Eigenvalues of ``A`` (the rational part's poles, not the loop's characteristic roots)."""
+        return np.linalg.eigvals(self.A) if self.nstates else np.zeros(0, dtype=complex)
+
+    def dcgain(self) -> np.ndarray | float:
+        """Gain at s = 0 (real part); a pole at 0 makes the rational solve fail."""
+        g = self.evaluate(0.0)
+        return float(np.real(g)) if self.is_siso else np.real(g)
+
+    # ------------------------------------------------------------------ Padé
+    def pade(self, order: int | Any = 2):
+        """Rational approximation: every delay replaced by its (n, n) Padé approximant.
+
+        Parameters
+        ----------
+        order : int or sequence of int
+            One order for every delay, or one per delay (in the order of :attr:`delays`).
+
+        Returns
+        -------
+        control.StateSpace
+        """
+        from .pade import pade_system
+
+        return pade_system(self, order)
+
+    # ------------------------------------------------------------------ indexing
+    def _index(self, key: Any, names: tuple[str, ...] | None, count: int, kind: str) -> list:
+        if isinstance(key, str) or (
+            isinstance(key, (list, tuple)) and key and all(isinstance(k, str) for k in key)
+        ):
+            keys = [key] if isinstance(key, str) else list(key)
+            if names is None:
+                raise InvalidParameterError(f"{kind} index", key, f"the system has no {kind} names")
+            missing = [k for k in keys if k not in names]
+            if missing:
+                raise InvalidParameterError(f"{kind} index", key, f"known {kind}s are {names}")
+            return [names.index(k) for k in keys]
+        idx = np.arange(count)[key]
+        return [int(i) for i in np.atleast_1d(idx)]
+
+    def __getitem__(self, key: Any) -> DelayLTI:
+        if not isinstance(key, tuple) or len(key) != 2:
+            raise InvalidParameterError(
+                "index", key, "index a system as G[outputs, inputs], e.g. G[0, 1] or G[:, 0]"
+            )
+        try:
+            rows = self._index(key[0], self.output_names, self.noutputs, "output")
+            cols = self._index(key[1], self.input_names, self.ninputs, "input")
+        except IndexError as exc:
+            raise InvalidParameterError("index", key, f"system shape is {self.shape}") from exc
+        from .algebra import select
+
+        return select(self, rows, cols)
+
+    # ------------------------------------------------------------------ operators
+    def __neg__(self) -> DelayLTI:
+        from .algebra import scale
+
+        return scale(self, -1.0)
+
+    def __add__(self, other: Any) -> DelayLTI:
+        from .algebra import parallel
+
+        return parallel(self, other)
+
+    def __radd__(self, other: Any) -> DelayLTI:
+        from .algebra import parallel
+
+        return parallel(other, self)
+
+    def __sub__(self, other: Any) -> DelayLTI:
+        from .algebra import parallel
+
+        return parallel(self, other, sign=-1.0)
+
+    def __rsub__(self, other: Any) -> DelayLTI:
+        from .algebra import parallel
+
+        return parallel(other, self, sign=-1.0)
+
+    def __mul__(self, other: Any) -> DelayLTI:
+        from .algebra import series
+
+        return series(other, self)
+
+    def __rmul__(self, other: Any) -> DelayLTI:
+        from .algebra import series
+
+        return series(self, other)
+
+    def __truediv__(self, other: Any) -> DelayLTI:
+        from .algebra import invert, series
+
+        if np.isscalar(other):
+            if other == 0 or not np.isfinite(other):
+                raise InvalidParameterError("divisor", other, "must be finite and non-zero")
+            return series(1.0 / float(other), self)
+        return series(invert(other), self)
+
+    def __rtruediv__(self, other: Any) -> DelayLTI:
+        from .algebra import invert, series
+
+        return series(invert(self), other)
+
+    def __pow__(self, power: int) -> DelayLTI:
+        if not isinstance(power, (int, np.integer)) or power < 0:
+            raise InvalidParameterError("power", power, "must be an integer >= 0")
+        from .algebra import series
+        from .construct import as_delay_lti
+
+        if self.noutputs != self.ninputs:
+            raise DimensionMismatchError(f"only square systems have powers; shape is {self.shape}")
+        result = as_delay_lti(np.eye(self.noutputs))
+        for _ in range(int(power)):
+            result = series(result, self)
+        return result
+
+    def __repr__(self) -> str:
+        return (
+            f"DelayLTI(noutputs={self.noutputs}, ninputs={self.ninputs}, nstates={self.nstates}, "
+            f"delays={list(self.delays)})"
+        )
+
+    def __str__(self) -> str:
+        lines = [repr(self)]
+        if self.input_names:
+            lines.append(f"  inputs:  {', '.join(self.input_names)}")
+        if self.output_names:
+            lines.append(f"  outputs: {', '.join(self.output_names)}")
+        return "\n".join(lines)
+
+    @classmethod
+    def from_control(cls, sys: Any) -> DelayLTI:
+        """A DelayLTI from a python-control ``TransferFunction`` or ``StateSpace``."""
+        from .construct import from_control
+
+        return from_control(sys)
