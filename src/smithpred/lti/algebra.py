@@ -71,7 +71,7 @@ def _joined(names: list[tuple[str, ...] | None]) -> tuple[str, ...] | None:
 
 def io_map(sys: DelayLTI, left: np.ndarray | None = None, right: np.ndarray | None = None,
            input_names: Any = None, output_names: Any = None) -> DelayLTI:
-    """``left @ sys @ right`` with static matrices (outputs mixed by ``left``, inputs by ``right``)."""
+    """``left @ sys @ right`` for static matrices: ``left`` mixes outputs, ``right`` inputs."""
     left = np.eye(sys.noutputs) if left is None else np.atleast_2d(np.asarray(left, float))
     right = np.eye(sys.ninputs) if right is None else np.atleast_2d(np.asarray(right, float))
     if left.shape[1] != sys.noutputs or right.shape[0] != sys.ninputs:
@@ -246,7 +246,8 @@ def hstack(systems: Sequence[Any]) -> DelayLTI:
     s = [as_delay_lti(x) for x in systems]
     ny = s[0].noutputs
     if any(x.noutputs != ny for x in s):
-        raise DimensionMismatchError(f"hstack needs equal output counts; got {[x.noutputs for x in s]}")
+        counts = [x.noutputs for x in s]
+        raise DimensionMismatchError(f"hstack needs equal output counts; got {counts}")
     both = append(*s)
     left = np.hstack([np.eye(ny)] * len(s))
     names_in = _joined([x.input_names for x in s])
@@ -258,7 +259,8 @@ def vstack(systems: Sequence[Any]) -> DelayLTI:
     s = [as_delay_lti(x) for x in systems]
     nu = s[0].ninputs
     if any(x.ninputs != nu for x in s):
-        raise DimensionMismatchError(f"vstack needs equal input counts; got {[x.ninputs for x in s]}")
+        counts = [x.ninputs for x in s]
+        raise DimensionMismatchError(f"vstack needs equal input counts; got {counts}")
     both = append(*s)
     right = np.vstack([np.eye(nu)] * len(s))
     names_out = _joined([x.output_names for x in s])
@@ -305,9 +307,11 @@ def connect(blocks: Sequence[Any], connections: Sequence[tuple[str, str]],
         several blocks (they share the signal).
     connections : sequence of (source, destination)
         ``("y", "e")`` adds output ``y`` into input ``e`` (several sources into one input add up);
-        prefix the source with ``-`` to subtract (``("-y", "e")``).
+        prefix the source with ``-`` to subtract (``("-y", "e")``). An output and an input with
+        the same name are connected automatically.
     inputs, outputs : sequence of str
-        External inputs (block input names) and outputs (block output names) of the result.
+        External inputs (block input names; an external signal adds to whatever is connected
+        there) and outputs (block output names) of the result.
 
     Examples
     --------
@@ -334,6 +338,8 @@ def connect(blocks: Sequence[Any], connections: Sequence[tuple[str, str]],
         share[row, uniq_in.index(name)] = 1.0
     shared = io_map(big, None, share, tuple(uniq_in), tuple(out_names))
     K = np.zeros((len(uniq_in), len(out_names)))
+    for name in set(uniq_in) & set(out_names):
+        K[uniq_in.index(name), out_names.index(name)] = 1.0
     for src, dst in connections:
         sign = -1.0 if src.startswith("-") else 1.0
         src = src.lstrip("+-")

@@ -1,4 +1,4 @@
-"""Constructors of :class:`~smithpred.lti.system.DelayLTI`: ``tf``, ``ss``, ``delay``, conversions."""
+"""Constructors of :class:`~smithpred.lti.system.DelayLTI`: tf, ss, gain, delay, conversions."""
 
 from __future__ import annotations
 
@@ -56,7 +56,9 @@ def gain(k: Any, input_names: Any = None, output_names: Any = None) -> DelayLTI:
     )
 
 
-def ss(A: Any, B: Any, C: Any, D: Any, input_names: Any = None, output_names: Any = None) -> DelayLTI:
+def ss(
+    A: Any, B: Any, C: Any, D: Any, input_names: Any = None, output_names: Any = None
+) -> DelayLTI:
     """Rational state-space system ``x' = A x + B u, y = C x + D u``.
 
     Parameters
@@ -142,8 +144,8 @@ def tf(num: Any, den: Any, input_names: Any = None, output_names: Any = None) ->
     --------
     >>> import smithpred as sp
     >>> C0 = sp.tf([2.2, 1], [1, -0.2])
-    >>> C0.evaluate(0.0)
-    (-5+0j)
+    >>> round(C0.evaluate(0.0).real, 12)
+    -5.0
     """
     if _is_nested(num) or _is_nested(den):
         if not (_is_nested(num) and _is_nested(den)):
