@@ -23,6 +23,7 @@ from .lti import (
     tf,
     vstack,
 )
+from .plant import FlexibleArm
 
 try:
     __version__ = version("smithpred")
@@ -31,6 +32,7 @@ except PackageNotFoundError:  # pragma: no cover - running from a source tree
 
 __all__ = [
     "DelayLTI",
+    "FlexibleArm",
     "__version__",
     "append",
     "as_delay_lti",
