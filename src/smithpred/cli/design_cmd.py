@@ -1,0 +1,184 @@
+"""``smithpred design arm.toml [--json]``: the designed controller of an arm file.
+
+Prints C0 and Q (2.8), the closed-loop poles and zeros of the nominal T0, the interpolation
+residuals, the structure of Cv (2.3), the reference filter (2.5) and the Padé implementation
+(2.4, Table 2.1).
+"""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from .armfile import (
+    add_file_argument,
+    complex_json,
+    load_setup,
+    number_json,
+    poly_str,
+    print_json,
+    roots_str,
+    tf_json,
+)
+
+_SECTIONS = {
+    "constant": "2.3.1",
+    "constant_ramp": "2.3.2",
+    "constant_sinusoid": "2.3.3",
+    "constant_ramp_sinusoid": "2.3.4",
+    "general": "general internal-model design",
+}
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "design",
+        help="design the controller of an arm file: C0, Q, Cv, poles, Padé implementation",
+        description="Design the Smith-predictor controller an arm file describes and print C0, "
+        "Q, the closed-loop poles, the structure of Cv and its Padé implementation.",
+    )
+    add_file_argument(p)
+    p.add_argument("--json", action="store_true", help="print machine-readable JSON instead")
+    p.set_defaults(func=run)
+
+
+def _design_parameters(spec: Any) -> dict[str, Any]:
+    if spec.kind == "general":
+        return {
+            "a": spec.a,
+            "system_type": spec.system_type,
+            "sinusoids": [{"omega": s.omega, "multiplicity": s.multiplicity}
+                          for s in spec.sinusoids],
+            "free_poles": complex_json(spec.all_free_poles()),
+        }
+    names = {"constant": ("a",), "constant_ramp": ("a", "e"),
+             "constant_sinusoid": ("a", "e", "f", "omega_d"),
+             "constant_ramp_sinusoid": ("a", "e", "f", "n", "omega_d")}[spec.kind]
+    return {name: getattr(spec, name) for name in names}
+
+
+def report(setup: Any) -> dict[str, Any]:
+    """Everything the command prints, as a JSON-ready dict."""
+    from ..design import pade_implementation
+
+    cfg = setup.config
+    d = setup.design
+    c = setup.controller
+    pade = pade_implementation(c, order=cfg.controller.pade_order)
+    residuals = d.verify()
+    r0 = cfg.controller.R0_hat
+    return {
+        "file": cfg.source,
+        "design": {
+            "kind": cfg.design.kind,
+            "section": _SECTIONS[cfg.design.kind],
+            "parameters": _design_parameters(cfg.design),
+            "Td_hat": d.Td_hat,
+            "coefficients": {k: float(v) for k, v in d.coefficients.items()},
+            "Q": tf_json(d.Q),
+            "C0": tf_json(d.C0),
+            "T0": {"num": [float(x) for x in d.T0_numerator],
+                   "den": [float(x) for x in d.T0_denominator], "delay": d.Td_hat},
+            "closed_loop_poles": complex_json(d.closed_loop_poles),
+            "T0_real_zeros": [float(z) for z in d.T0_real_zeros],
+            "interpolation_residual_max_relative": number_json(residuals.max_relative),
+            "condition_number": number_json(d.condition_number),
+        },
+        "controller": {
+            "K_hat": c.K_hat,
+            "Td_hat": c.Td_hat,
+            "eps": c.eps if r0 is not None else None,
+            "R0_hat": None if r0 is None else {
+                "omega0": r0.omega0, "zeta0": r0.zeta0,
+                "modes": [vars(m) for m in r0.modes],
+            },
+            "Cv_states": c.Cv.nstates,
+            "Cv_delays": list(c.Cv.delays),
+        },
+        "filter": {"omega_h": setup.omega_h},
+        "pade": _pade_json(pade),
+    }
+
+
+def _pade_json(pade: Any) -> dict[str, Any]:
+    return {
+        "order": pade.order,
+        "Cv1": tf_json(pade.Cv1),
+        "Cv1_poles": complex_json(pade.Cv1.poles()),
+        "Cv_states": int(pade.Cv.nstates),
+        "static_gain_compensation": number_json(pade.K1p),
+        "compensated": bool(pade.compensated),
+        "system_type": int(pade.system_type),
+        "sinusoid_poles": [
+            {"omega": p.omega, "pole": complex_json([p.pole])[0], "shift": p.shift}
+            for p in pade.sinusoid_poles
+        ],
+    }
+
+
+def _print(rep: dict[str, Any]) -> None:
+    d = rep["design"]
+    c = rep["controller"]
+    params = ", ".join(f"{k} = {v:g}" for k, v in d["parameters"].items()
+                       if isinstance(v, int | float))
+    print(f"{rep['file']}: design {d['kind']!r} ({d['section']}), T̂d = {d['Td_hat']:g} s")
+    if params:
+        print(f"  parameters: {params}")
+    if rep["design"]["kind"] == "general":
+        gp = d["parameters"]
+        sins = ", ".join(f"{s['omega']:g} rad/s (x{s['multiplicity']})" for s in gp["sinusoids"])
+        print(f"  system type {gp['system_type']}; sinusoids: {sins or 'none'}")
+    if d["coefficients"]:
+        coefficients = ", ".join(f"{k} = {v:.6g}" for k, v in d["coefficients"].items())
+        print(f"  coefficients: {coefficients}")
+    print()
+    print(f"Q(s)  = ({poly_str(d['Q']['num'])}) / ({poly_str(d['Q']['den'])})")
+    print(f"C0(s) = ({poly_str(d['C0']['num'])}) / ({poly_str(d['C0']['den'])})")
+    print(f"T0(s) = ({poly_str(d['T0']['num'])}) / ({poly_str(d['T0']['den'])}) · "
+          f"e^(-{d['T0']['delay']:g} s)   (nominal: P = P0, K̂ = K, T̂d = Td, ε → 0)")
+    poles = [complex(p["re"], p["im"]) for p in d["closed_loop_poles"]]
+    print(f"closed-loop poles: {roots_str(poles)}")
+    print(f"real zeros of T0:  {roots_str(d['T0_real_zeros'])}")
+    print(f"interpolation conditions met to {d['interpolation_residual_max_relative']:.2e} "
+          f"(relative); condition number {d['condition_number']:.3g}")
+    print()
+    print("Cv(s) = R̂ε^-1(s)/K̂ · C0(s) / (1 + C0(s) (1 - e^(-T̂d s))/s)          (2.3)")
+    print(f"  K̂ = {c['K_hat']:g}, T̂d = {c['Td_hat']:g} s")
+    if c["R0_hat"] is None:
+        print("  R̂ε^-1 = 1 (no inverse of the flexible modes)")
+    else:
+        r0 = c["R0_hat"]
+        modes = "; ".join(
+            f"ω̃ = {m['omega_tilde']:g}, ζ̃ = {m['zeta_tilde']:g}, ω = {m['omega']:g}, "
+            f"ζ = {m['zeta']:g}" for m in r0["modes"]
+        )
+        print(f"  R̂ε^-1 = R̂0^-1/(1 + {c['eps']:g} s)^2, R̂0: ω0 = {r0['omega0']:g}, "
+              f"ζ0 = {r0['zeta0']:g}" + (f"; modes {modes}" if modes else ""))
+    print(f"  realisation: {c['Cv_states']} states, exact internal delay(s) {c['Cv_delays']} s")
+    w = rep["filter"]["omega_h"]
+    print(f"reference filter: H(s) = 1/(1 + s/{w:g})   (2.5)" if w else "reference filter: none")
+    print()
+    p = rep["pade"]
+    print(f"Padé implementation (order {p['order']}, 2.4): e^(-T̂d s) in Cv1 by its Padé "
+          "approximant")
+    print(f"  Cv1(s) ≈ ({poly_str(p['Cv1']['num'])}) / ({poly_str(p['Cv1']['den'])})")
+    print(f"  poles of Cv1: {roots_str([complex(z['re'], z['im']) for z in p['Cv1_poles']])}")
+    print(f"  type {p['system_type']} kept; static-gain compensation K1p = "
+          f"{p['static_gain_compensation']:.6g}" + (" (applied)" if p["compensated"] else ""))
+    for sp in p["sinusoid_poles"]:
+        z = complex(sp["pole"]["re"], sp["pole"]["im"])
+        print(f"  pole at j{sp['omega']:g} moved to {z.real:.4g} + {z.imag:.6g}j "
+              f"(by {sp['shift']:.3g} rad/s)")
+    print(f"  Cv = R̂ε^-1 · Cv1: a rational state space with {p['Cv_states']} states")
+
+
+def run(args: argparse.Namespace) -> int:
+    setup = load_setup(args)
+    rep = report(setup)
+    if args.json:
+        print_json(rep)
+    else:
+        _print(rep)
+    return 0
+
+
