@@ -5,7 +5,8 @@ The method of Taşdelen (Bilkent, 2013), with exact time delays: see README.md.
 
 from importlib.metadata import PackageNotFoundError, version
 
-from . import errors
+from . import design, errors
+from .design import SmithPredictor, reference_filter, velocity_loop
 from .lti import (
     DelayLTI,
     append,
@@ -33,11 +34,13 @@ except PackageNotFoundError:  # pragma: no cover - running from a source tree
 __all__ = [
     "DelayLTI",
     "FlexibleArm",
+    "SmithPredictor",
     "__version__",
     "append",
     "as_delay_lti",
     "connect",
     "delay",
+    "design",
     "errors",
     "feedback",
     "from_control",
@@ -45,8 +48,10 @@ __all__ = [
     "hstack",
     "invert",
     "parallel",
+    "reference_filter",
     "series",
     "ss",
     "tf",
+    "velocity_loop",
     "vstack",
 ]

@@ -1,0 +1,266 @@
+"""The Smith predictor velocity controller Cv (2.3), (2.34) and the velocity loop of Fig. 2.2.
+
+    Cv(s) = R̂ε(s)^(-1)/K̂ · C0(s) / (1 + C0(s)(1 − e^(−T̂d s))/s),   R̂ε^(-1) = R̂0^(-1)/(1 + εs)².
+
+The inner block (1 − e^(−T̂d s))/s is the moving integral over the last T̂d seconds (an FIR filter).
+It is built here as (1/s)·(1 − e^(−T̂d s)), which is exact as a transfer function and fine for
+simulation from rest, but its realisation has a hidden root at s = 0 (the integrator's state is
+unobservable and uncontrollable from every input-output pair once the delayed copy is
+subtracted; with the plant's integrator, the loop then admits a continuum of equilibria no input
+excites). Transfer functions, frequency responses and simulations from rest are unaffected;
+stability verdicts must be those of the loop with a true FIR (``../shared/design/MATH.md`` §2) and
+belong to :mod:`smithpred.analysis`.
+
+Controller protocol
+-------------------
+Any object with ``reference_path`` and ``feedback_path`` (SISO DelayLTIs) is a velocity
+controller: the torque demand is ``u = reference_path · r_f − feedback_path · y`` with
+``r_f = H r``. :class:`SmithPredictor` is one-degree-of-freedom: both properties return the same
+object Cv, and :func:`velocity_loop` then builds ``u = Cv (r_f − y)`` with a single copy of Cv
+(two copies would leave Cv's poles at 0 and ±jω_i as uncancelled modes driven by r).
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Any, Protocol, runtime_checkable
+
+import control
+
+from ..errors import InvalidParameterError, InvalidSystemError, ModellingAssumptionWarning
+from ..lti import DelayLTI, as_delay_lti, connect, delay, feedback, gain, series, tf
+from ..plant import FlexibleArm
+from .velocity import VelocityDesign
+
+__all__ = ["VelocityController", "SmithPredictor", "moving_integral", "velocity_loop"]
+
+
+@runtime_checkable
+class VelocityController(Protocol):
+    """A two-degree-of-freedom velocity controller: u = reference_path·r_f − feedback_path·y."""
+
+    @property
+    def reference_path(self) -> DelayLTI: ...  # pragma: no cover - protocol
+
+    @property
+    def feedback_path(self) -> DelayLTI: ...  # pragma: no cover - protocol
+
+
+def moving_integral(T: float) -> DelayLTI:
+    """(1 − e^(−T s))/s, the integral over the last T seconds, realised as (1/s)(1 − e^(−T s)).
+
+    Exact as a transfer function (entire, value T at s = 0); the realisation has the hidden root
+    at s = 0 described in the module docstring. T = 0 gives the zero gain.
+    """
+    try:
+        t = float(T)
+    except (TypeError, ValueError) as exc:
+        raise InvalidParameterError("T", T, "must be a real number >= 0") from exc
+    if not math.isfinite(t) or t < 0:
+        raise InvalidParameterError("T", T, "the window length must be finite and >= 0 seconds")
+    if t == 0:
+        return gain(0.0)
+    return series(1.0 - delay(t), tf([1.0], [1.0, 0.0]))
+
+
+def _c0_tf(value: Any) -> control.TransferFunction:
+    if isinstance(value, control.TransferFunction):
+        c0 = value
+    elif isinstance(value, control.StateSpace):
+        c0 = control.tf(value)
+    elif isinstance(value, DelayLTI) and value.is_rational:
+        c0 = value.to_tf()
+    else:
+        raise InvalidSystemError(
+            "design_or_C0 must be a VelocityDesign or a rational SISO C0 (control.TransferFunction,"
+            f" control.StateSpace or rational DelayLTI); got {type(value).__name__}"
+        )
+    if c0.ninputs != 1 or c0.noutputs != 1:
+        raise InvalidSystemError(f"C0 must be SISO; got {c0.noutputs}x{c0.ninputs}")
+    return c0
+
+
+@dataclass(frozen=True)
+class SmithPredictor:
+    """Smith predictor velocity controller Cv of (2.3) (Fig. 2.2).
+
+    Parameters
+    ----------
+    design_or_C0 : VelocityDesign or control.TransferFunction
+        A design from :mod:`smithpred.design` or C0 itself (rational, SISO).
+    K_hat : float
+        Gain estimate K̂ (> 0).
+    Td_hat : float, optional
+        Delay estimate T̂d (>= 0) used in the predictor; defaults to the design's. Giving a value
+        different from the design's warns, since the design's conditions then no longer hold.
+    modes_hat : FlexibleArm, optional
+        Estimated flexible modes: its ω0, ζ0 and modes give R̂0; ``None`` means no inverse
+        (R̂ε^(-1) = 1, a rigid plant K/s e^(−Td s)).
+    eps : float
+        ε of R̂ε^(-1) = R̂0^(-1)/(1 + εs)², 0 < ε < 1/omega_max (only used with ``modes_hat``).
+
+    Examples
+    --------
+    >>> import smithpred as sp
+    >>> d = sp.design.constant_sinusoid_rejection(a=1, e=2, f=3, omega_d=1.5, Td_hat=0.2)
+    >>> cv = sp.SmithPredictor(d, K_hat=20.0, modes_hat=sp.FlexibleArm.thesis())
+    >>> cv.Cv.delays
+    (0.2,)
+    >>> abs(cv.Cv.evaluate(1.5j + 1e-7)) > 1e5  # a pole at j·omega_d
+    True
+    """
+
+    design_or_C0: Any
+    K_hat: float
+    Td_hat: float | None = None
+    modes_hat: FlexibleArm | None = None
+    eps: float = 1e-3
+
+    def __post_init__(self) -> None:
+        design = self.design_or_C0 if isinstance(self.design_or_C0, VelocityDesign) else None
+        if design is None:
+            _c0_tf(self.design_or_C0)
+        try:
+            k = float(self.K_hat)
+        except (TypeError, ValueError) as exc:
+            raise InvalidParameterError("K_hat", self.K_hat, "must be a real number > 0") from exc
+        if not math.isfinite(k) or k <= 0:
+            raise InvalidParameterError("K_hat", self.K_hat, "must be finite and > 0")
+        object.__setattr__(self, "K_hat", k)
+        if self.Td_hat is None:
+            if design is None:
+                raise InvalidParameterError(
+                    "Td_hat", None, "is required when C0 is given directly (no design has it)"
+                )
+            object.__setattr__(self, "Td_hat", design.Td_hat)
+        td = float(self.Td_hat)
+        if not math.isfinite(td) or td < 0:
+            raise InvalidParameterError("Td_hat", self.Td_hat, "must be finite and >= 0 seconds")
+        object.__setattr__(self, "Td_hat", td)
+        if design is not None and abs(td - design.Td_hat) > 1e-12 * max(1.0, td):
+            warnings.warn(
+                f"Td_hat = {td:g} differs from the T̂d = {design.Td_hat:g} the design was solved "
+                "for: its interpolation (disturbance-rejection) conditions no longer hold",
+                ModellingAssumptionWarning, stacklevel=3,
+            )
+        if self.modes_hat is not None:
+            if not isinstance(self.modes_hat, FlexibleArm):
+                raise InvalidSystemError(
+                    f"modes_hat must be a FlexibleArm or None; got {type(self.modes_hat).__name__}"
+                )
+            self.modes_hat.approximate_inverse(self.eps)  # validates eps
+
+    @property
+    def design(self) -> VelocityDesign | None:
+        """The design C0 came from, or None when C0 was given directly."""
+        return self.design_or_C0 if isinstance(self.design_or_C0, VelocityDesign) else None
+
+    @property
+    def C0(self) -> control.TransferFunction:
+        """The free part C0 (Fig. 2.2)."""
+        d = self.design
+        return d.C0 if d is not None else _c0_tf(self.design_or_C0)
+
+    @cached_property
+    def Cv1(self) -> DelayLTI:
+        """Cv1 = (1/K̂) · C0/(1 + C0 (1 − e^(−T̂d s))/s), (2.34): Cv without R̂ε^(-1)."""
+        inner = feedback(DelayLTI.from_control(self.C0), moving_integral(self.Td_hat))
+        return series(inner, 1.0 / self.K_hat)
+
+    @cached_property
+    def inverse(self) -> DelayLTI:
+        """R̂ε^(-1) = R̂0^(-1)/(1 + εs)² of ``modes_hat`` (unit gain without modes_hat)."""
+        if self.modes_hat is None:
+            return gain(1.0)
+        return self.modes_hat.approximate_inverse(self.eps)
+
+    @cached_property
+    def Cv(self) -> DelayLTI:
+        """Cv = R̂ε^(-1) · Cv1, (2.3); input: velocity error, output: torque."""
+        return series(self.Cv1, self.inverse)
+
+    @property
+    def reference_path(self) -> DelayLTI:
+        """Cv (one degree of freedom)."""
+        return self.Cv
+
+    @property
+    def feedback_path(self) -> DelayLTI:
+        """Cv (one degree of freedom)."""
+        return self.Cv
+
+
+def _plant(plant: Any) -> DelayLTI:
+    if isinstance(plant, FlexibleArm):
+        return plant.transfer_function()
+    p = as_delay_lti(plant)
+    if not p.is_siso:
+        raise InvalidSystemError(f"the plant must be SISO (torque -> velocity); shape {p.shape}")
+    return p
+
+
+def _path(controller: Any, name: str) -> DelayLTI:
+    try:
+        path = getattr(controller, name)
+    except AttributeError as exc:
+        raise InvalidSystemError(
+            f"the controller ({type(controller).__name__}) has no {name!r}; a velocity controller "
+            "exposes reference_path and feedback_path (SISO DelayLTIs)"
+        ) from exc
+    path = as_delay_lti(path)
+    if not path.is_siso:
+        raise InvalidSystemError(f"controller.{name} must be SISO; shape {path.shape}")
+    return path
+
+
+def velocity_loop(plant: Any, controller: Any, H: Any = None) -> DelayLTI:
+    """The velocity loop of Fig. 2.2 with inputs (r, d) and outputs (y, u).
+
+    ``y = P (u + d)``, ``u = reference_path · H · r − feedback_path · y``: r is the velocity
+    reference (through the reference filter H, (2.5)), d a torque disturbance at the plant input
+    (so y/d = P/(1 + P Cv) as in 3.2.2), y the measured velocity and u the torque demand.
+
+    Parameters
+    ----------
+    plant : FlexibleArm or system-like
+        The true plant, torque to velocity (SISO).
+    controller : object with ``reference_path`` and ``feedback_path``
+        E.g. :class:`SmithPredictor`, or a two-degree-of-freedom benchmark controller.
+    H : system-like, optional
+        Reference filter (default 1).
+
+    Returns
+    -------
+    DelayLTI
+        Inputs ("r", "d"), outputs ("y", "u"); exact delays.
+
+    Examples
+    --------
+    >>> import numpy as np, smithpred as sp
+    >>> d = sp.design.constant_rejection(a=1.0, Td_hat=0.2)
+    >>> loop = sp.velocity_loop(sp.tf([20], [1, 0]) * sp.delay(0.2), sp.SmithPredictor(d, 20.0))
+    >>> s = 0.7j  # nominal: y/r = (2.2 s + 1)/(s + 1)² e^(-0.2 s), (2.11)
+    >>> bool(abs(loop["y", "r"].evaluate(s) - (2.2*s + 1)/(s + 1)**2*np.exp(-0.2*s)) < 1e-12)
+    True
+    """
+    P = _plant(plant).with_names(["u_p"], ["y"])
+    Hs = gain(1.0) if H is None else as_delay_lti(H)
+    if not Hs.is_siso:
+        raise InvalidSystemError(f"the reference filter H must be SISO; shape {Hs.shape}")
+    ref, fb = _path(controller, "reference_path"), _path(controller, "feedback_path")
+    blocks = [P, Hs.with_names(["r"], ["r_f"])]
+    if ref is fb:
+        # One degree of freedom: a single copy of C acting on the error r_f - y. Two copies would
+        # leave C's own poles (at 0 and ±jω_i for Cv) as uncancelled modes driven by r.
+        blocks.append(ref.with_names(["e"], ["u"]))
+        connections = [("r_f", "e"), ("-y", "e"), ("u", "u_p")]
+    else:
+        blocks += [ref.with_names(["e_r"], ["u_r"]), fb.with_names(["e_y"], ["u_y"]),
+                   gain(1.0, ["u_sum"], ["u"])]
+        connections = [("r_f", "e_r"), ("y", "e_y"), ("u_r", "u_sum"), ("-u_y", "u_sum"),
+                       ("u", "u_p")]
+    loop = connect(blocks, connections, inputs=["r", "u_p"], outputs=["y", "u"])
+    return loop.with_names(["r", "d"], ["y", "u"])
