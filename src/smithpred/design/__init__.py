@@ -1,49 +1,27 @@
-"""Controller design for the velocity loop (2.3)-(2.5): Youla parametrisation, internal-model
-interpolation designs, the Smith predictor, the reference filter and the Padé implementation."""
+"""Controller design (2.3)-(2.6): Youla parametrisation, internal-model interpolation designs, the
+Smith predictor and its velocity loop, the reference filter and the Padé implementation.
 
-from .implementation import (
-    PadeImplementation,
-    SinusoidPoleShift,
-    Table21,
-    Table21Row,
-    pade_implementation,
-    table_2_1,
-)
-from .interpolation import ConditionResiduals, InterpolationCondition
-from .reference import default_cutoff, reference_filter
-from .smith import SmithPredictor, VelocityController, moving_integral, velocity_loop
-from .velocity import (
-    VelocityDesign,
-    constant_ramp_rejection,
-    constant_ramp_sinusoid_rejection,
-    constant_rejection,
-    constant_sinusoid_rejection,
-    internal_model_design,
-)
-from .youla import YoulaFactors, c0_from_q, youla_factors
+Each module lists its public names in ``__all__``; this package re-exports them all. Adding a
+module: its name in the first import, its star import, and its ``__all__`` in the list at the end.
+"""
+
+from . import benchmark, implementation, interpolation, position, reference, smith, velocity, youla
+from .benchmark import *  # noqa: F403
+from .implementation import *  # noqa: F403
+from .interpolation import *  # noqa: F403
+from .position import *  # noqa: F403
+from .reference import *  # noqa: F403
+from .smith import *  # noqa: F403
+from .velocity import *  # noqa: F403
+from .youla import *  # noqa: F403
 
 __all__ = [
-    "ConditionResiduals",
-    "InterpolationCondition",
-    "PadeImplementation",
-    "SinusoidPoleShift",
-    "SmithPredictor",
-    "Table21",
-    "Table21Row",
-    "VelocityController",
-    "VelocityDesign",
-    "YoulaFactors",
-    "c0_from_q",
-    "constant_ramp_rejection",
-    "constant_ramp_sinusoid_rejection",
-    "constant_rejection",
-    "constant_sinusoid_rejection",
-    "default_cutoff",
-    "internal_model_design",
-    "moving_integral",
-    "pade_implementation",
-    "reference_filter",
-    "table_2_1",
-    "velocity_loop",
-    "youla_factors",
+    *youla.__all__,
+    *interpolation.__all__,
+    *velocity.__all__,
+    *smith.__all__,
+    *reference.__all__,
+    *implementation.__all__,
+    *position.__all__,
+    *benchmark.__all__,
 ]

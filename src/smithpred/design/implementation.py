@@ -47,7 +47,7 @@ from .velocity import (
 )
 
 __all__ = ["SinusoidPoleShift", "PadeImplementation", "pade_implementation", "Table21Row",
-           "Table21", "table_2_1"]
+           "Table21", "table_2_1", "TABLE_2_1_PARAMETERS"]
 
 _ZERO_TOL = 1e-9
 

@@ -20,7 +20,7 @@ import numpy as np
 
 from ..errors import InvalidParameterError, InvalidSystemError
 
-__all__ = ["YoulaFactors", "youla_factors", "c0_from_q", "check_a"]
+__all__ = ["YoulaFactors", "youla_factors", "c0_from_q"]
 
 
 def check_a(a: Any) -> float:
