@@ -6,7 +6,7 @@ The method of Taşdelen (Bilkent, 2013), with exact time delays: see README.md.
 from importlib.metadata import PackageNotFoundError, version
 
 from . import design, errors
-from .design import SmithPredictor, reference_filter, velocity_loop
+from .design import SmithPredictor, position_loop, reference_filter, velocity_loop
 from .lti import (
     DelayLTI,
     append,
@@ -48,6 +48,7 @@ __all__ = [
     "hstack",
     "invert",
     "parallel",
+    "position_loop",
     "reference_filter",
     "series",
     "ss",

@@ -55,6 +55,19 @@ def test_nominal_setpoint_response_is_first_order_plus_delay(Cd):
     np.testing.assert_allclose(T["y_out", "r"].frequency_response(W), ref, rtol=1e-10)
 
 
+def test_with_the_package_velocity_loop():
+    # sp.velocity_loop builds u = reference_path·r − feedback_path·y from the two paths.
+    K, L, Tr = 20.0, 0.2, 1.5
+    loop = sp.velocity_loop(_integrating(K, L), matausek_micic(K, L, Tr))
+    s = 1j * W
+    np.testing.assert_allclose(loop["y", "r"].frequency_response(W),
+                               np.exp(-L * s) / (Tr * s + 1), rtol=1e-9)
+    K0 = 1.0 / (math.e * K * L)
+    P = K * np.exp(-L * s) / s
+    np.testing.assert_allclose(loop["y", "d"].frequency_response(W),
+                               P / (1 + K0 * P) * (1 - np.exp(-L * s) / (Tr * s + 1)), rtol=1e-8)
+
+
 @settings(max_examples=20, deadline=None)
 @given(K=st.floats(0.5, 50.0), L=st.floats(0.01, 2.0), Tr=st.floats(0.1, 10.0))
 def test_nominal_setpoint_property(K, L, Tr):

@@ -24,6 +24,7 @@ from smithpred.design.position import (
 from smithpred.errors import InvalidParameterError, InvalidSystemError
 
 W = np.logspace(-3, 3, 241)
+_ARM = sp.FlexibleArm.thesis()
 
 
 def _cv(C0: control.TransferFunction, K_hat: float, Td_hat: float, inverse=None) -> sp.DelayLTI:
@@ -190,6 +191,38 @@ def test_flexible_arm_with_exact_modes_approaches_closed_form():
     assert errors[1] == pytest.approx(errors[0] / 10, rel=0.05)  # O(ε) convergence
 
 
+def test_with_the_package_smith_predictor():
+    # sp.SmithPredictor (design developer's Cv) gives the same loop as the Cv written here.
+    arm = _ARM
+    v = constant_rejection(1.0, 0.2)
+    D = position_direct(v, 30.0)
+    ours = position_loop(arm, sp.SmithPredictor(v, 20.0, modes_hat=arm, eps=1e-3), D)
+    ref = position_loop(arm, _cv(v.C0, 20.0, 0.2, arm.approximate_inverse(1e-3)), D)
+    for out in ("position", "velocity", "torque"):
+        for inp in ("r_p", "d"):
+            expected = ref[out, inp].frequency_response(W)
+            np.testing.assert_allclose(ours[out, inp].frequency_response(W), expected,
+                                       rtol=1e-8, atol=1e-9 * np.max(np.abs(expected)))
+    nominal = sp.position_loop(_integrator_plant(20.0, 0.2), sp.SmithPredictor(v, 20.0), D)
+    np.testing.assert_allclose(nominal["position", "r_p"].frequency_response(W),
+                               _tp_direct(1j * W, 1.0, 0.2, 30.0, 0.2), rtol=1e-9)
+
+
+def test_position_loop_accepts_a_two_dof_controller():
+    # A Matausek–Mićić velocity controller inside the position loop: nominal velocity loop
+    # e^(−Ls)/(Tr s + 1) is not P_p1 e^(−Ls), so T_p is the generic closed loop
+    # Cp·V/s/(1 + Cp·V/s) with V = y/r of the velocity loop (checked pointwise).
+    v = constant_rejection(1.0, 0.2)
+    D = position_indirect(v, 2.0)
+    mm = sp.design.matausek_micic(20.0, 0.2, 0.5)
+    T = position_loop(_integrator_plant(20.0, 0.2), mm, D)
+    s = 1j * W
+    V = np.exp(-0.2 * s) / (0.5 * s + 1)
+    L = D.Cp.frequency_response(W) * V / s
+    np.testing.assert_allclose(T["position", "r_p"].frequency_response(W), L / (1 + L),
+                               rtol=1e-9)
+
+
 # ---------------------------------------------------------------- generalisation
 @pytest.mark.parametrize("make", [position_direct, position_indirect])
 def test_generalised_to_design_2_3_2(make):
@@ -235,7 +268,6 @@ def test_nominal_step_matches_closed_form_step():
     assert np.max(np.abs(y - ref)) < 5e-3  # Padé(6) of a 0.2 s delay, step input
 
 
-_ARM = sp.FlexibleArm.thesis()
 _RUNS = {
     "nominal": _ARM,
     # Fig. 3.13: true Td 20% larger than T̂d

@@ -79,6 +79,7 @@ from ..lti import (
     series,
     tf,
 )
+from .smith import moving_integral
 
 __all__ = ["PositionDesign", "position_direct", "position_indirect", "position_loop"]
 
@@ -204,11 +205,6 @@ def _velocity_loop_polys(velocity_design: Any) -> tuple[np.ndarray, np.ndarray, 
     return n, d, cd, _nonnegative("velocity_design.Td_hat", Td_hat)
 
 
-def _moving_integral(tau: float) -> DelayLTI:
-    """``(1 − e^(−τ s))/s``, realised as an integrator of ``u(t) − u(t − τ)`` (MATH.md §2)."""
-    return tf([1.0], [1.0, 0.0]) * (1.0 - delay(tau))
-
-
 def _finish(approach: Approach, p: float, Td_hat: float, velocity_design: Any,
             n: np.ndarray, d: np.ndarray, C0p_num: np.ndarray, C0p_den: np.ndarray,
             q: float | None, outer_num: np.ndarray, inner: DelayLTI) -> PositionDesign:
@@ -258,6 +254,15 @@ def position_direct(velocity_design: Any, p: float, Td_hat: float | None = None)
     -----
     The thesis's printed example numerator (§3.4, p = 30) does not follow from (2.39): see the
     module docstring.
+
+    Examples
+    --------
+    >>> import smithpred as sp
+    >>> D = sp.design.position_direct(sp.design.constant_rejection(a=1.0, Td_hat=0.2), p=30.0)
+    >>> [round(float(c), 9) for c in D.C0p.den[0][0]]
+    [1.0, 62.0, 889.0, -180.0]
+    >>> sorted(round(float(x.real), 6) for x in D.poles)
+    [-30.0, -30.0, -1.0, -1.0]
     """
     p = _positive("p", p)
     n, d, cd, Td_vel = _velocity_loop_polys(velocity_design)
@@ -270,7 +275,7 @@ def position_direct(velocity_design: Any, p: float, Td_hat: float | None = None)
     C0p_num = np.polymul(outer_num, d)
     C0p_den = np.polysub(np.polymul(sp_, np.polyadd(d, p * cd)), q * n)
     Pp1 = tf(n, d)
-    inner = Pp1 * _moving_integral(Td_hat) if Td_hat > 0 else as_delay_lti(0.0)
+    inner = series(moving_integral(Td_hat), Pp1)
     return _finish("direct", p, Td_hat, velocity_design, n, d, C0p_num, C0p_den, q, outer_num,
                    inner)
 
@@ -379,6 +384,17 @@ def position_loop(plant: Any, velocity_controller: Any, position_design: Positio
     ------
     InvalidSystemError, InvalidParameterError
         For arguments of the wrong kind or size.
+
+    Examples
+    --------
+    >>> import numpy as np, smithpred as sp
+    >>> v = sp.design.constant_rejection(a=1.0, Td_hat=0.2)
+    >>> D = sp.design.position_indirect(v, p=5.0)
+    >>> T = sp.position_loop(sp.tf([20], [1, 0]) * sp.delay(0.2), sp.SmithPredictor(v, 20.0), D)
+    >>> s = 0.7j  # nominal: T_p = (15 s + 25)(2.2 s + 1)/((s + 5)²(s + 1)²) e^(-0.2 s), 2.6.2
+    >>> ref = (15*s + 25)*(2.2*s + 1)/((s + 5)**2*(s + 1)**2)*np.exp(-0.2*s)
+    >>> bool(abs(T["position", "r_p"].evaluate(s) - ref) < 1e-12)
+    True
     """
     if not isinstance(position_design, PositionDesign):
         raise InvalidSystemError(
