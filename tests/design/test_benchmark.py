@@ -226,6 +226,8 @@ def test_disturbance_controller_forms():
     ({"Tr": 0.0}, "Tr"), ({"Tr": -1.0}, "Tr"), ({"Tr": float("nan")}, "Tr"),
     ({"L": 0.0}, "L"), ({"disturbance_controller": -0.1}, "disturbance_controller"),
     ({"disturbance_controller": np.eye(2)}, "disturbance_controller"),
+    ({"disturbance_controller": True}, "disturbance_controller"),
+    ({"eps": 0.0}, "eps"), ({"eps": "x"}, "eps"),
 ])
 def test_bad_parameters(kwargs, name):
     args = {"K_hat": 20.0, "L": 0.2, "Tr": 2.0, **kwargs}

@@ -155,7 +155,12 @@ def _disturbance_system(value: Any, K_hat: float, L: float) -> DelayLTI:
         return gain(default_disturbance_gain(K_hat, L))
     if isinstance(value, PDFilter):
         return value.system()
-    if isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool):
+    if isinstance(value, bool):
+        raise InvalidParameterError(
+            "disturbance_controller", value, "must be None, a positive gain, a PDFilter or a "
+            "SISO system"
+        )
+    if isinstance(value, (int, float, np.integer, np.floating)):
         return gain(_positive("disturbance_controller", value))
     try:
         sys = as_delay_lti(value)
@@ -166,7 +171,7 @@ def _disturbance_system(value: Any, K_hat: float, L: float) -> DelayLTI:
         ) from exc
     if not sys.is_siso:
         raise InvalidParameterError("disturbance_controller", value, "must be SISO")
-    return sys.with_names(None, None)
+    return sys
 
 
 @dataclass(frozen=True, eq=False)
@@ -291,6 +296,7 @@ def matausek_micic(K_hat: float, L: float, Tr: float, disturbance_controller: An
     K_hat = _positive("K_hat", K_hat)
     L = _nonnegative("L", L)
     Tr = _positive("Tr", Tr)
+    eps = _positive("eps", eps)
     Cd = _disturbance_system(disturbance_controller, K_hat, L)
     inverse = None
     if modes_hat is not None:
@@ -302,7 +308,7 @@ def matausek_micic(K_hat: float, L: float, Tr: float, disturbance_controller: An
             )
         inverse = approximate_inverse(eps)
     system = _block_diagram(K_hat, L, Tr, Cd, inverse)
-    return MatausekMicic(K_hat=K_hat, L=L, Tr=Tr, Cd=Cd, modes_hat=modes_hat, eps=float(eps),
+    return MatausekMicic(K_hat=K_hat, L=L, Tr=Tr, Cd=Cd, modes_hat=modes_hat, eps=eps,
                          system=system)
 
 

@@ -114,6 +114,9 @@ class PositionDesign:
         Poles of the nominal position loop ``T_p``: the velocity loop's poles, then ``−p, −p``.
     Tp_numerator, Tp_denominator : numpy.ndarray
         Delay-free nominal ``T_p`` (descending coefficients); ``T_p = num/den · e^(−Td s)``.
+    outer_numerator : numpy.ndarray
+        Numerator of ``T_p/(P_p1 e^(−Td s))``, whose denominator is ``(s + p)^2``:
+        ``(p + q) s + p^2`` (direct) or ``(2p + p^2 T̂d) s + p^2`` (indirect).
     """
 
     approach: Approach
@@ -127,6 +130,7 @@ class PositionDesign:
     poles: np.ndarray = field(repr=False)
     Tp_numerator: np.ndarray = field(repr=False)
     Tp_denominator: np.ndarray = field(repr=False)
+    outer_numerator: np.ndarray = field(repr=False)
 
     def nominal_Tp(self, Td: float | None = None) -> DelayLTI:
         """Closed-form nominal position loop ``T_p = num/den · e^(−Td s)`` (2.6.1/2.6.2).
@@ -137,8 +141,9 @@ class PositionDesign:
             The plant's delay; default ``Td_hat`` (the nominal case).
         """
         tau = self.Td_hat if Td is None else _nonnegative("Td", Td)
-        rational = tf(self.Tp_numerator, self.Tp_denominator)
-        return (rational * delay(tau)).with_names(("r_p",), ("position",))
+        return series(from_control(self.Pp1),
+                      tf(self.outer_numerator, np.poly([-self.p, -self.p])),
+                      delay(tau)).with_names(("r_p",), ("position",))
 
     def interpolation_residual(self) -> float:
         """``|C0p(0)·T̂d + 1|``: how well the interpolation condition (2.40) holds."""
@@ -221,6 +226,7 @@ def _finish(approach: Approach, p: float, Td_hat: float, velocity_design: Any,
         approach=approach, p=p, Td_hat=Td_hat, velocity_design=velocity_design,
         Pp1=control.tf(n, d), C0p=C0p, q=q, Cp=Cp, poles=poles,
         Tp_numerator=np.polymul(n, outer_num), Tp_denominator=np.polymul(d, np.poly([-p, -p])),
+        outer_numerator=outer_num,
     )
 
 
