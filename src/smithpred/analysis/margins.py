@@ -1,0 +1,185 @@
+"""Gain, phase, delay and vector margins of SISO loops with delays (thesis 3.3, MATH.md §7).
+
+For the loop gain ``G = P·Cv`` (3.3):
+
+- gain crossovers ``|G(jω_c)| = 1``: the phase margin at each is ``PM = arg(−G(jω_c))`` in
+  ``(−π, π]``, taken from the exact complex value (no unwrapping);
+- delay margin: an extra delay ``Δ`` puts a closed-loop root on the imaginary axis exactly when
+  ``e^(−jωΔ) G(jω) = −1``, i.e. at a gain crossover with ``ω_c Δ ≡ PM (mod 2π)``. So
+  ``DM = min_c (PM_c mod 2π)/ω_c`` (3.3's ``DM = PM/ω_c`` for a single crossover with
+  ``PM > 0``); a crossover with ``PM ≤ 0`` contributes ``(PM + 2π)/ω_c``. ``inf`` when there is
+  no crossover. Meaningful as a margin only when the loop is stable (``Margins.stable``);
+- phase crossovers ``Im G(jω_p) = 0`` with ``Re G < 0``: the loop gain may be multiplied by
+  ``k = 1/|G(jω_p)|`` before ``−1`` is reached there. Conditionally stable loops (the type-2
+  design 2.3.2 has a phase crossover near 0.7 rad/s where ``|G| > 1``) have a gain interval:
+  ``gain_margin_lower`` is the largest such ``k < 1`` and ``gain_margin_upper`` the smallest
+  ``k > 1`` (None where there is none);
+- vector margin ``VM = min_ω |1 + G(jω)|`` (3.4), ``= 1/M_s``.
+
+Crossovers are bracketed on :func:`.nyquist.loop_frequency_grid` and refined with Brent's method
+on ``log|G(jω)|`` and ``Im G(jω)``; the VM by bounded minimisation around the grid minimum.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from scipy.optimize import brentq, minimize_scalar
+
+from ..lti import feedback
+from .nyquist import loop_frequency_grid, siso
+from .stability import is_stable
+
+__all__ = ["GainCrossover", "Margins", "PhaseCrossover", "margins"]
+
+
+@dataclass(frozen=True)
+class GainCrossover:
+    """A gain crossover ``|G(jω)| = 1`` with its phase margin and delay margin."""
+
+    frequency: float
+    phase_margin_deg: float
+    delay_margin_s: float
+
+
+@dataclass(frozen=True)
+class PhaseCrossover:
+    """A phase crossover (``G(jω)`` real and negative) and the gain factor ``1/|G|`` there."""
+
+    frequency: float
+    gain_factor: float
+
+
+@dataclass(frozen=True)
+class Margins:
+    """Stability margins of a SISO loop gain (see the module docstring for the definitions).
+
+    Attributes
+    ----------
+    gain_margin_lower, gain_margin_upper : float or None
+        Largest phase-crossover gain factor below 1 and smallest above 1.
+    gain_margin_lower_frequency, gain_margin_upper_frequency : float or None
+        Their frequencies (rad/s).
+    phase_margin_deg : float or None
+        The smallest phase margin over all gain crossovers (degrees).
+    crossover_frequency : float or None
+        Its gain crossover frequency (rad/s).
+    crossovers : tuple of GainCrossover
+        Every gain crossover found, by increasing frequency.
+    phase_crossovers : tuple of PhaseCrossover
+        Every phase crossover found, by increasing frequency.
+    delay_margin_s : float
+        ``min_c (PM_c mod 2π)/ω_c`` in seconds; ``inf`` without crossover.
+    vector_margin : float
+        ``min_ω |1 + G(jω)|``.
+    vector_margin_frequency : float
+        Where it is attained (rad/s).
+    stable : bool
+        Exact stability of the unity-feedback loop ``G/(1 + G)`` (:func:`is_stable`).
+    """
+
+    gain_margin_lower: float | None
+    gain_margin_lower_frequency: float | None
+    gain_margin_upper: float | None
+    gain_margin_upper_frequency: float | None
+    phase_margin_deg: float | None
+    crossover_frequency: float | None
+    crossovers: tuple[GainCrossover, ...]
+    phase_crossovers: tuple[PhaseCrossover, ...]
+    delay_margin_s: float
+    vector_margin: float
+    vector_margin_frequency: float
+    stable: bool
+
+
+def _brackets(values: np.ndarray) -> np.ndarray:
+    finite = np.isfinite(values[:-1]) & np.isfinite(values[1:])
+    return np.flatnonzero(finite & (np.sign(values[:-1]) * np.sign(values[1:]) < 0))
+
+
+def margins(G: Any, omega_min: float | None = None, omega_max: float | None = None) -> Margins:
+    """Gain, phase, delay and vector margins of a SISO loop gain with delays.
+
+    Parameters
+    ----------
+    G : DelayLTI or system-like
+        SISO loop gain (for a two-degree-of-freedom controller, the plant times its feedback
+        path, :func:`smithpred.loop_gain`).
+    omega_min, omega_max : float, optional
+        Search range (rad/s); by default from the system's own scales.
+
+    Returns
+    -------
+    Margins
+
+    Examples
+    --------
+    >>> import numpy as np, smithpred as sp
+    >>> m = sp.margins(2.0 * sp.delay(0.3) * sp.tf([1], [1, 0]))   # K e^(-Ls)/s
+    >>> round(m.crossover_frequency, 9), round(m.phase_margin_deg, 6)   # K, 90° - K L 180/π
+    (2.0, 55.622539)
+    >>> round(m.gain_margin_upper, 9) == round(np.pi / (2 * 2.0 * 0.3), 9)
+    True
+    """
+    sys = siso(G)
+    w = loop_frequency_grid(sys, omega_min, omega_max)
+    g = sys.frequency_response(w)
+
+    def response(x: float) -> complex:
+        return complex(sys.evaluate(1j * x))
+
+    with np.errstate(divide="ignore"):
+        logmag = np.log(np.abs(g))
+    crossings = []
+    for i in _brackets(logmag):
+        wc = brentq(lambda x: math.log(abs(response(x))), w[i], w[i + 1], xtol=1e-14,
+                    rtol=4 * np.finfo(float).eps)
+        pm = float(np.angle(-response(wc)))
+        crossings.append(GainCrossover(float(wc), math.degrees(pm),
+                                       float(np.mod(pm, 2 * np.pi) / wc)))
+    phase = []
+    for i in _brackets(g.imag):
+        if g.real[i] >= 0 and g.real[i + 1] >= 0:
+            continue
+        wp = brentq(lambda x: response(x).imag, w[i], w[i + 1], xtol=1e-14,
+                    rtol=4 * np.finfo(float).eps)
+        value = response(wp)
+        if value.real < 0 and abs(value.imag) <= 1e-6 * abs(value):
+            phase.append(PhaseCrossover(float(wp), float(1.0 / abs(value))))
+    below = [p for p in phase if p.gain_factor < 1]
+    above = [p for p in phase if p.gain_factor > 1]
+    lower = max(below, key=lambda p: p.gain_factor) if below else None
+    upper = min(above, key=lambda p: p.gain_factor) if above else None
+    worst = min(crossings, key=lambda c: c.phase_margin_deg) if crossings else None
+    vm, wvm = _vector_margin(sys, w, g)
+    return Margins(
+        gain_margin_lower=lower.gain_factor if lower else None,
+        gain_margin_lower_frequency=lower.frequency if lower else None,
+        gain_margin_upper=upper.gain_factor if upper else None,
+        gain_margin_upper_frequency=upper.frequency if upper else None,
+        phase_margin_deg=worst.phase_margin_deg if worst else None,
+        crossover_frequency=worst.frequency if worst else None,
+        crossovers=tuple(crossings),
+        phase_crossovers=tuple(phase),
+        delay_margin_s=min((c.delay_margin_s for c in crossings), default=math.inf),
+        vector_margin=vm,
+        vector_margin_frequency=wvm,
+        stable=is_stable(feedback(sys)),
+    )
+
+
+def _vector_margin(sys, w: np.ndarray, g: np.ndarray) -> tuple[float, float]:
+    dist = np.abs(1.0 + g)
+    i = int(np.nanargmin(dist))
+    lo, hi = math.log(w[max(i - 1, 0)]), math.log(w[min(i + 1, w.size - 1)])
+    if hi <= lo:
+        return float(dist[i]), float(w[i])
+    res = minimize_scalar(lambda x: abs(1.0 + complex(sys.evaluate(1j * math.exp(x)))),
+                          bounds=(lo, hi), method="bounded",
+                          options={"xatol": 1e-12})
+    if res.fun < dist[i]:
+        return float(res.fun), float(math.exp(res.x))
+    return float(dist[i]), float(w[i])

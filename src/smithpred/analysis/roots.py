@@ -1,0 +1,167 @@
+"""Characteristic roots of systems with delays: spectral discretisation refined by Newton.
+
+The realisation is put in retarded form ``x' = A x + Σ_k A_k x(t − θ_k)``
+(:func:`.charfun.retarded_form`). Its infinitesimal generator, acting on functions on
+``[−θ_max, 0]``, is discretised by Chebyshev collocation on ``N + 1`` extremal nodes (Breda,
+Maset and Vermiglio's spectral method): the derivative rows are the Chebyshev differentiation
+matrix, the row at ``θ = 0`` is ``A φ(0) + Σ_k A_k φ(−θ_k)`` with ``φ(−θ_k)`` the barycentric
+interpolant. The rightmost eigenvalues of that matrix approximate the rightmost characteristic
+roots with spectral accuracy; each is then refined by Newton's method on
+``det T(s) = det(sI − A − Σ A_k e^(−sθ_k))`` (step ``1/tr(T(s)^(-1) T'(s))``). Refined roots are
+grouped, their multiplicity taken from the argument principle on a small circle, and roots that
+are not poles of the transfer matrix (hidden modes of the realisation, ``../shared/design/MATH.md``
+§2) are dropped.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ..errors import InvalidParameterError
+from ..lti import as_delay_lti
+from .charfun import RetardedForm, characteristic_phase, retarded_form
+from .contour import Piece, sample_path, winding_increments
+from .stability import is_pole
+
+__all__ = ["rightmost_roots"]
+
+
+def _chebyshev(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Extremal Chebyshev nodes ``x_j = cos(jπ/n)`` and the differentiation matrix."""
+    j = np.arange(n + 1)
+    x = np.cos(np.pi * j / n)
+    c = np.where((j == 0) | (j == n), 2.0, 1.0) * (-1.0) ** j
+    dx = x[:, None] - x[None, :] + np.eye(n + 1)
+    d = np.outer(c, 1.0 / c) / dx
+    d -= np.diag(d.sum(axis=1))
+    return x, d
+
+
+def _barycentric_row(x: np.ndarray, point: float) -> np.ndarray:
+    """Lagrange basis values at ``point`` for the extremal Chebyshev nodes ``x``."""
+    n = x.size - 1
+    w = (-1.0) ** np.arange(n + 1)
+    w[0] *= 0.5
+    w[-1] *= 0.5
+    diff = point - x
+    hit = np.isclose(diff, 0.0, atol=1e-14)
+    if hit.any():
+        row = np.zeros(n + 1)
+        row[np.argmax(hit)] = 1.0
+        return row
+    terms = w / diff
+    return terms / terms.sum()
+
+
+def _generator(form: RetardedForm, degree: int) -> np.ndarray:
+    n = form.A.shape[0]
+    if form.thetas.size == 0:
+        return form.A
+    theta_max = float(form.thetas[-1])
+    x, d = _chebyshev(degree)
+    big = np.kron(d * (2.0 / theta_max), np.eye(n))
+    top = np.zeros((n, n * (degree + 1)))
+    top[:, :n] = form.A
+    for theta, mat in zip(form.thetas, form.mats, strict=True):
+        row = _barycentric_row(x, 1.0 - 2.0 * theta / theta_max)
+        top += np.kron(row[None, :], mat)
+    big[:n, :] = top
+    return big
+
+
+def _newton(form: RetardedForm, s: complex, iterations: int = 60) -> complex:
+    """Newton on ``det T``; stops at convergence or when steps stop shrinking (noise floor)."""
+    previous = np.inf
+    for _ in range(iterations):
+        try:
+            step = 1.0 / np.trace(np.linalg.solve(form.matrix(s), form.derivative(s)))
+        except np.linalg.LinAlgError:
+            return s
+        if not np.isfinite(step) or abs(step) > 2.0 * previous:
+            return s
+        s = s - step
+        if abs(step) <= 1e-13 * (1.0 + abs(s)):
+            return s
+        previous = abs(step)
+    return s
+
+
+def _multiplicity(sys, center: complex, radius: float) -> int:
+    """Number of roots of ``χ`` inside the circle ``|s − center| = radius``."""
+    samples = sample_path([Piece("arc", 0.0, 2 * np.pi, 0.0, radius)],
+                          lambda s: characteristic_phase(sys, s + center))
+    return int(round(winding_increments(samples.values[0]) / (2 * np.pi)))
+
+
+def rightmost_roots(closed_loop: Any, n: int = 6, degree: int = 48,
+                    keep_hidden: bool = False) -> np.ndarray:
+    """The ``n`` rightmost characteristic roots of a system with delays.
+
+    Parameters
+    ----------
+    closed_loop : DelayLTI or system-like
+        A retarded realisation (every delay loop passes through dynamics).
+    n : int
+        Number of roots to return (with multiplicity).
+    degree : int
+        Chebyshev degree ``N`` of the spectral discretisation; roots with
+        ``|s|·θ_max`` up to roughly ``N`` are captured.
+    keep_hidden : bool
+        Keep characteristic roots of the realisation that are not poles of the transfer
+        matrix (hidden modes); by default they are dropped.
+
+    Returns
+    -------
+    numpy.ndarray
+        Complex roots sorted by decreasing real part (then increasing imaginary part), each
+        repeated by its multiplicity; fewer than ``n`` if the discretisation found fewer.
+
+    Examples
+    --------
+    >>> import numpy as np, smithpred as sp
+    >>> from scipy.special import lambertw
+    >>> T = sp.feedback(0.5 * sp.delay(1.0) * sp.tf([1], [1, 0]))   # s + 0.5 e^(-s) = 0
+    >>> r = sp.rightmost_roots(T, n=2)
+    >>> bool(np.allclose(r[0], lambertw(-0.5, 0)))                  # s = W(-K L)/L
+    True
+    """
+    if not isinstance(n, (int, np.integer)) or n < 1:
+        raise InvalidParameterError("n", n, "must be an integer >= 1")
+    if not isinstance(degree, (int, np.integer)) or degree < 4:
+        raise InvalidParameterError("degree", degree, "must be an integer >= 4")
+    sys = as_delay_lti(closed_loop)
+    form = retarded_form(sys)
+    if sys.nstates == 0:
+        return np.zeros(0, dtype=complex)
+    eig = np.linalg.eigvals(_generator(form, int(degree)))
+    if form.thetas.size == 0:
+        roots = np.array([z for z in eig if keep_hidden or is_pole(sys, complex(z))],
+                         dtype=complex)
+    else:
+        roots = _refined_roots(sys, form, eig, n, keep_hidden)
+    order = np.lexsort((roots.imag, -np.round(roots.real, 9)))
+    return roots[order][:n]
+
+
+def _refined_roots(sys, form: RetardedForm, eig: np.ndarray, n: int,
+                   keep_hidden: bool) -> np.ndarray:
+    """Newton-refine the rightmost discretised eigenvalues, group, count, filter hidden modes."""
+    eig = eig[np.argsort(-eig.real)]
+    pool = eig[: min(eig.size, 4 * n + 2 * sys.nstates + 10)]
+    refined = [_newton(form, complex(z)) for z in pool if z.imag >= -1e-9 * (1 + abs(z))]
+    refined = sorted((r for r in refined if np.isfinite(r)), key=lambda r: -r.real)
+    groups: list[complex] = []
+    for r in refined:
+        if not any(abs(r - g) <= 1e-6 * (1 + abs(g)) for g in groups):
+            groups.append(r)
+    out: list[complex] = []
+    for g in groups:
+        if abs(g.imag) <= 1e-9 * (1 + abs(g)):
+            g = complex(g.real, 0.0)
+        if not keep_hidden and not is_pole(sys, g):
+            continue
+        mult = max(_multiplicity(sys, g, 1e-5 * (1 + abs(g))), 1)
+        out.extend([g] * mult if g.imag == 0 else [g, g.conjugate()] * mult)
+    return np.array(out, dtype=complex)
