@@ -171,7 +171,7 @@ def _check_sinusoids(sinusoids: Any) -> tuple[tuple[float, int], ...]:
                 f"sinusoids[{i}].multiplicity", mult, "must be an integer >= 1"
             )
         for j, (w_prev, _) in enumerate(out):
-            if abs(w - w_prev) <= 1e-12 * max(w, w_prev):
+            if abs(w - w_prev) <= 1e-14 * max(w, w_prev):
                 raise InvalidParameterError(
                     f"sinusoids[{i}].omega", omega,
                     f"repeats sinusoids[{j}].omega; give each frequency once and raise its "
@@ -270,6 +270,8 @@ def internal_model_design(
     free_poles : sequence of complex
         The roots of D, closed under conjugation, Re < 0; exactly r − 1 of them, where
         r = system_type + 2·Σ multiplicities is the number of real equations (2.9).
+        With r = 0 (type 0, no sinusoids) Q = 0 and C0 = a, kept unreduced as
+        (a s + a²)/(s + a) so that T0's numerator and denominator keep their general form.
 
     Returns
     -------
