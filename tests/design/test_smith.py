@@ -139,6 +139,25 @@ def test_two_degree_of_freedom_controller():
     np.testing.assert_allclose(loop["u", "r"].evaluate(S), Rs / (1 + Ps * Fs), rtol=1e-11)
 
 
+def test_shared_realisation_is_used():
+    # a controller's .system (inputs r, y) is used as one block: no duplicated states
+    c = SmithPredictor(constant_sinusoid_rejection(1.0, 2.0, 3.0, 1.5, 0.2), 20.0)
+    assert c.system.input_names == ("r", "y") and c.system.output_names == ("u",)
+    np.testing.assert_allclose(c.system[0, 0].evaluate(S), c.Cv.evaluate(S), rtol=1e-12)
+    np.testing.assert_allclose(c.system[0, 1].evaluate(S), -c.Cv.evaluate(S), rtol=1e-12)
+    P = sp.tf([20.0], [1, 0]) * sp.delay(0.2)
+    assert velocity_loop(P, c).nstates == P.nstates + c.Cv.nstates
+    mm = sp.design.matausek_micic(20.0, 0.2, 2.0)  # two-degree-of-freedom, with .system
+    loop = velocity_loop(P, mm)
+    assert loop.nstates == P.nstates + mm.system.nstates
+    # MATH.md §9: nominally y/r = e^(−L s)/(Tr s + 1)
+    np.testing.assert_allclose(loop["y", "r"].evaluate(S), np.exp(-0.2 * S) / (2.0 * S + 1),
+                               rtol=1e-10)
+    # a 1-DOF object whose two paths are the same object is realised once as well
+    one = TwoDof(c.Cv, c.Cv)
+    assert velocity_loop(P, one).nstates == P.nstates + c.Cv.nstates
+
+
 def test_bad_smith_predictor_input():
     d = constant_rejection(1.0, 0.2)
     with pytest.raises(InvalidParameterError, match="K_hat"):
@@ -169,3 +188,10 @@ def test_bad_loop_input():
         velocity_loop(np.eye(2), c)
     with pytest.raises(InvalidSystemError, match="SISO"):
         velocity_loop(ARM, c, H=np.eye(2))
+    with pytest.raises(InvalidSystemError, match="inputs"):
+        velocity_loop(ARM, TwoDofSystem(sp.gain(1.0)))
+
+
+@dataclass(frozen=True)
+class TwoDofSystem:
+    system: object

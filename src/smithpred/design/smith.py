@@ -15,9 +15,12 @@ Controller protocol
 -------------------
 Any object with ``reference_path`` and ``feedback_path`` (SISO DelayLTIs) is a velocity
 controller: the torque demand is ``u = reference_path · r_f − feedback_path · y`` with
-``r_f = H r``. :class:`SmithPredictor` is one-degree-of-freedom: both properties return the same
-object Cv, and :func:`velocity_loop` then builds ``u = Cv (r_f − y)`` with a single copy of Cv
-(two copies would leave Cv's poles at 0 and ±jω_i as uncancelled modes driven by r).
+``r_f = H r``. A controller should also give ``system``, ONE realisation of that map with inputs
+("r", "y") and output ("u",) and shared states: realising the two paths as separate blocks
+leaves the poles they share (Cv's poles at 0 and ±jω_i, a model integrator) as uncancelled modes
+driven by r. :func:`velocity_loop` uses ``system`` when present; otherwise it uses a single block
+when both paths are the same object (u = C (r_f − y)) and two blocks only as a last resort.
+:class:`SmithPredictor` is one-degree-of-freedom: ``system`` = Cv·[1, −1].
 """
 
 from __future__ import annotations
@@ -31,22 +34,28 @@ from typing import Any, Protocol, runtime_checkable
 import control
 
 from ..errors import InvalidParameterError, InvalidSystemError, ModellingAssumptionWarning
-from ..lti import DelayLTI, as_delay_lti, connect, delay, feedback, gain, series, tf
+from ..lti import DelayLTI, as_delay_lti, connect, delay, feedback, gain, hstack, series, tf
 from ..plant import FlexibleArm
 from .velocity import VelocityDesign
 
-__all__ = ["VelocityController", "SmithPredictor", "moving_integral", "velocity_loop"]
+__all__ = [
+    "VelocityController", "SmithPredictor", "moving_integral", "controller_block", "velocity_loop",
+]
 
 
 @runtime_checkable
 class VelocityController(Protocol):
-    """A two-degree-of-freedom velocity controller: u = reference_path·r_f − feedback_path·y."""
+    """A velocity controller: u = reference_path·r_f − feedback_path·y, realised once as
+    ``system`` (inputs ("r", "y"), output ("u",)); see the module docstring."""
 
     @property
     def reference_path(self) -> DelayLTI: ...  # pragma: no cover - protocol
 
     @property
     def feedback_path(self) -> DelayLTI: ...  # pragma: no cover - protocol
+
+    @property
+    def system(self) -> DelayLTI: ...  # pragma: no cover - protocol
 
 
 def moving_integral(T: float) -> DelayLTI:
@@ -182,6 +191,11 @@ class SmithPredictor:
         """Cv = R̂ε^(-1) · Cv1, (2.3); input: velocity error, output: torque."""
         return series(self.Cv1, self.inverse)
 
+    @cached_property
+    def system(self) -> DelayLTI:
+        """The controller as one block: inputs ("r", "y"), output ("u",), u = Cv (r − y)."""
+        return series(gain([[1.0, -1.0]]), self.Cv).with_names(["r", "y"], ["u"])
+
     @property
     def reference_path(self) -> DelayLTI:
         """Cv (one degree of freedom)."""
@@ -208,12 +222,34 @@ def _path(controller: Any, name: str) -> DelayLTI:
     except AttributeError as exc:
         raise InvalidSystemError(
             f"the controller ({type(controller).__name__}) has no {name!r}; a velocity controller "
-            "exposes reference_path and feedback_path (SISO DelayLTIs)"
+            "exposes system (inputs r, y; output u) or reference_path and feedback_path"
         ) from exc
     path = as_delay_lti(path)
     if not path.is_siso:
         raise InvalidSystemError(f"controller.{name} must be SISO; shape {path.shape}")
     return path
+
+
+def controller_block(controller: Any) -> DelayLTI:
+    """The controller as one block u = C(r, y): inputs ("r", "y"), output ("u",).
+
+    ``controller.system`` when present (shared states); else one copy of C acting on r − y when
+    ``reference_path is feedback_path``; else ``[reference_path, −feedback_path]`` side by side.
+    """
+    system = getattr(controller, "system", None)
+    if isinstance(system, DelayLTI):
+        if system.shape != (1, 2):
+            raise InvalidSystemError(
+                f"controller.system must have inputs (r, y) and one output u; shape {system.shape}"
+            )
+        block = system
+    else:
+        ref, fb = _path(controller, "reference_path"), _path(controller, "feedback_path")
+        if ref is fb:
+            block = series(gain([[1.0, -1.0]]), ref)
+        else:
+            block = hstack([ref, -fb])
+    return block.with_names(["r", "y"], ["u"])
 
 
 def velocity_loop(plant: Any, controller: Any, H: Any = None) -> DelayLTI:
@@ -227,8 +263,9 @@ def velocity_loop(plant: Any, controller: Any, H: Any = None) -> DelayLTI:
     ----------
     plant : FlexibleArm or system-like
         The true plant, torque to velocity (SISO).
-    controller : object with ``reference_path`` and ``feedback_path``
-        E.g. :class:`SmithPredictor`, or a two-degree-of-freedom benchmark controller.
+    controller : object with ``system`` or ``reference_path`` and ``feedback_path``
+        E.g. :class:`SmithPredictor`, or a two-degree-of-freedom benchmark controller; see the
+        controller protocol in the module docstring.
     H : system-like, optional
         Reference filter (default 1).
 
@@ -250,17 +287,8 @@ def velocity_loop(plant: Any, controller: Any, H: Any = None) -> DelayLTI:
     Hs = gain(1.0) if H is None else as_delay_lti(H)
     if not Hs.is_siso:
         raise InvalidSystemError(f"the reference filter H must be SISO; shape {Hs.shape}")
-    ref, fb = _path(controller, "reference_path"), _path(controller, "feedback_path")
-    blocks = [P, Hs.with_names(["r"], ["r_f"])]
-    if ref is fb:
-        # One degree of freedom: a single copy of C acting on the error r_f - y. Two copies would
-        # leave C's own poles (at 0 and ±jω_i for Cv) as uncancelled modes driven by r.
-        blocks.append(ref.with_names(["e"], ["u"]))
-        connections = [("r_f", "e"), ("-y", "e"), ("u", "u_p")]
-    else:
-        blocks += [ref.with_names(["e_r"], ["u_r"]), fb.with_names(["e_y"], ["u_y"]),
-                   gain(1.0, ["u_sum"], ["u"])]
-        connections = [("r_f", "e_r"), ("y", "e_y"), ("u_r", "u_sum"), ("-u_y", "u_sum"),
-                       ("u", "u_p")]
-    loop = connect(blocks, connections, inputs=["r", "u_p"], outputs=["y", "u"])
+    C = controller_block(controller).with_names(["e_r", "e_y"], ["u"])
+    loop = connect([P, Hs.with_names(["r"], ["r_f"]), C],
+                   [("r_f", "e_r"), ("y", "e_y"), ("u", "u_p")],
+                   inputs=["r", "u_p"], outputs=["y", "u"])
     return loop.with_names(["r", "d"], ["y", "u"])
