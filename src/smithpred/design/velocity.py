@@ -359,7 +359,14 @@ def constant_sinusoid_rejection(a: float, e: float, f: float, omega_d: float,
 
     ``coefficients`` holds ``b``, ``c``, ``d``. The thesis's example (3.1: a = 1, e = 2, f = 3,
     ω_d = 1.5, T̂d = 0.2) gives
-    C0 = (5.117 s³ + 5.356 s² + 8.6 s + 3)/(s³ − 1.117 s² + 2.644 s − 0.6).
+    C0 = (5.117 s³ + 5.356 s² + 8.6 s + 3)/(s³ − 1.117 s² + 2.644 s − 0.6), as here.
+
+    Thesis vs mathematics: the printed b, c formulas group (2.23) as
+    ``jω + a − a e^(−jωT̂d)(jω + a)``; the correct factor is ``(jω + a − a e^(−jωT̂d))(jω + a)``
+    (with it, they agree with this solve). The thesis's factorised T0 of 3.1,
+    (s + 0.48)(5.117 s² + 2.88 s + 7.217), multiplies out to a constant term 3.464 ≠ 3 = a² f; the
+    real zero of T0 is at −0.41318 (T0's numerator is C0's), so the thesis's ω_h = 0.48 does not
+    cancel it.
     """
     e, f = _positive("e", e), _positive("f", f)
     d = _preset(Td_hat, a, 1, ((omega_d, 1),), np.array([1.0, e, f]), "2.3.3")
@@ -375,6 +382,13 @@ def constant_ramp_sinusoid_rejection(a: float, e: float, f: float, n: float, ome
     the solution of the linear system, and ``coefficients`` gives its thesis form: ``b`` (leading
     coefficient), ``m`` (minus a real root of N: the one of largest real part when N has three
     real roots), ``c``, ``d`` of the remaining quadratic factor.
+
+    Thesis vs mathematics (checked in the tests): with Dq(jω) = (fn − (e + n)ω²) +
+    j((f + en)ω − ω³), (2.27) gives K3 = Re Q · Im Dq + Im Q · Re Dq and K4 = Re Q · Re Dq −
+    Im Q · Im Dq; the printed K3, K4 lack the ``f n`` term and have ``ω`` for ``ω³``. (2.29)
+    should read −m b ω² + K1 − c ω² = K4, and then the cubic (2.30) is right; "d = K1/K1 m" is
+    d = K1/m; in (2.31) l1 = a + e + n (printed a(n + e + 1), equal only for a = 1), and the
+    parameters go into (2.31), not (2.19).
     """
     e, f, n = _positive("e", e), _positive("f", f), _positive("n", n)
     D = np.polymul([1.0, e, f], [1.0, n])
