@@ -182,8 +182,12 @@ class ThesisContext:
     # ------------------------------------------------------------------ frequency domain
     @cached_property
     def omega(self) -> np.ndarray:
-        """Frequency grid of the |T_yd| and |Δm| plots (rad/s)."""
-        return self.settings.omega(1e-2, 1e3)
+        """Frequency grid of the |T_yd| and |Δm| plots (rad/s), refined around the disturbance
+        frequency ω_d = 1.5 rad/s (where 2.3.3/2.3.4 have an exact notch) and containing it."""
+        wd = DESIGN_PARAMETERS["2.3.3"]["omega_d"]
+        offsets = np.geomspace(1e-5, 0.1, 40) * wd
+        return np.unique(np.concatenate([self.settings.omega(1e-2, 1e3), [wd], wd - offsets,
+                                         wd + offsets]))
 
     @cached_property
     def loop_gains(self) -> dict[str, Any]:
@@ -219,6 +223,32 @@ class ThesisContext:
         """The same re-tuning keeping the C0 designed for T̂d = 0.2 (for comparison only)."""
         return design.SmithPredictor(self.designs["2.3.3"].C0, K_hat=RETUNED_K_HAT,
                                      Td_hat=RETUNED_TD_HAT, modes_hat=self.arm, eps=EPS)
+
+    @cached_property
+    def retuned_omega_h(self) -> float:
+        """ω_h cancelling the real zero of the re-tuned design's T0."""
+        return design.default_cutoff(self.retuned.design)
+
+    @cached_property
+    def retuned_loop(self) -> Any:
+        """Velocity loop of the re-tuned controller on the nominal plant, with its own H."""
+        return design.velocity_loop(self.arm, self.retuned,
+                                    H=design.reference_filter(self.retuned_omega_h))
+
+    @cached_property
+    def retuned_setpoint(self) -> Any:
+        """Set-point step response of the re-tuned loop (same grid as :attr:`setpoint`)."""
+        return self.step(self.retuned_loop, self.setpoint_time, input="r")
+
+    @cached_property
+    def retuned_margins(self) -> Any:
+        """Margins of the re-tuned controller on the nominal plant."""
+        return analysis.margins(analysis.loop_gain(self.arm, self.retuned))
+
+    @cached_property
+    def retuned_kept_C0_margins(self) -> Any:
+        """Margins of the re-tuning that keeps the T̂d = 0.2 C0, on the nominal plant."""
+        return analysis.margins(analysis.loop_gain(self.arm, self.retuned_kept_C0))
 
     # ------------------------------------------------------------------ position (3.4)
     @cached_property

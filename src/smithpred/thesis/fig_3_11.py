@@ -9,13 +9,15 @@ numerator is T_p's numerator (60s + 900)(2.2s + 1) = 132s² + 2040s + 900 with 2
 
 from __future__ import annotations
 
+from .context import ThesisContext
 from .position_common import position_item
+from .result import Item
 
 ID = "fig-3.11"
 KIND = "figure"
 TITLE = "Fig. 3.11: Unit step response for direct approach (p = 30)"
 
 
-def build(ctx):
+def build(ctx: ThesisContext) -> Item:
     """The direct-approach position step and the C0p comparison."""
     return position_item(ctx, "direct", ID, TITLE)

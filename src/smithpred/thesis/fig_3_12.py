@@ -8,13 +8,15 @@ finite. Tracking is unaffected, since the outer plant P_p1/s integrates.
 
 from __future__ import annotations
 
+from .context import ThesisContext
 from .position_common import position_item
+from .result import Item
 
 ID = "fig-3.12"
 KIND = "figure"
 TITLE = "Fig. 3.12: Unit step response for indirect approach (p = 5)"
 
 
-def build(ctx):
+def build(ctx: ThesisContext) -> Item:
     """The indirect-approach position step and the C0p comparison."""
     return position_item(ctx, "indirect", ID, TITLE)
