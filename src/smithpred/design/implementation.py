@@ -34,9 +34,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from math import factorial
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import control
 import numpy as np
 
 from ..errors import IllConditionedError, InvalidParameterError, InvalidSystemError
@@ -48,6 +47,9 @@ from .velocity import (
     constant_rejection,
     constant_sinusoid_rejection,
 )
+
+if TYPE_CHECKING:  # python-control is imported lazily (it takes seconds to import)
+    import control
 
 __all__ = ["SinusoidPoleShift", "PadeImplementation", "pade_implementation", "Table21Row",
            "Table21", "table_2_1", "TABLE_2_1_PARAMETERS"]
@@ -207,6 +209,8 @@ def pade_implementation(controller: SmithPredictor, order: int = 2,
     exact_gain = nc[-1] / (K * phi[m0 + 1])
     K1p = float(exact_gain / (num[-1] / asc[m0]))
     gain = K1p if compensate else 1.0
+    import control
+
     Cv1 = control.tf(gain * num, delta)
     Cv = series(tf(gain * num, delta), controller.inverse).to_control()
     poles = np.roots(delta)

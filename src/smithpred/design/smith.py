@@ -29,14 +29,15 @@ import math
 import warnings
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Any, Protocol, runtime_checkable
-
-import control
+from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 from ..errors import InvalidParameterError, InvalidSystemError, ModellingAssumptionWarning
 from ..lti import DelayLTI, as_delay_lti, connect, delay, feedback, gain, hstack, series, tf
 from ..plant import FlexibleArm
 from .velocity import VelocityDesign
+
+if TYPE_CHECKING:  # python-control is imported lazily (it takes seconds to import)
+    import control
 
 __all__ = [
     "VelocityController", "SmithPredictor", "moving_integral", "controller_block", "velocity_loop",
@@ -76,6 +77,8 @@ def moving_integral(T: float) -> DelayLTI:
 
 
 def _c0_tf(value: Any) -> control.TransferFunction:
+    import control
+
     if isinstance(value, control.TransferFunction):
         c0 = value
     elif isinstance(value, control.StateSpace):

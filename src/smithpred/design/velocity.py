@@ -16,9 +16,8 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import control
 import numpy as np
 
 from ..errors import IllConditionedError, InvalidParameterError
@@ -33,6 +32,9 @@ from .interpolation import (
     solve_numerator,
 )
 from .youla import c0_from_q, check_a
+
+if TYPE_CHECKING:  # python-control is imported lazily (it takes seconds to import)
+    import control
 
 __all__ = [
     "VelocityDesign",
@@ -225,6 +227,8 @@ def _real_zeros(num: np.ndarray) -> np.ndarray:
 
 def _design(Td_hat: float, a: float, system_type: int, sinusoids: tuple[tuple[float, int], ...],
             D: np.ndarray, free_poles: np.ndarray, name: str) -> VelocityDesign:
+    import control
+
     conditions = interpolation_conditions(system_type, sinusoids)
     N, cond = solve_numerator(a, Td_hat, D, conditions)
     Q = control.tf(N, D)

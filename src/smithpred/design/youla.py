@@ -13,12 +13,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import control
 import numpy as np
 
 from ..errors import InvalidParameterError, InvalidSystemError
+
+if TYPE_CHECKING:  # python-control is imported lazily (it takes seconds to import)
+    import control
 
 __all__ = ["YoulaFactors", "youla_factors", "c0_from_q"]
 
@@ -71,6 +73,8 @@ def youla_factors(a: float) -> YoulaFactors:
     >>> f.bezout_residual() < 1e-14
     True
     """
+    import control
+
     a = check_a(a)
     return YoulaFactors(
         a=a,
@@ -82,6 +86,8 @@ def youla_factors(a: float) -> YoulaFactors:
 
 
 def _q_polynomials(Q: Any) -> tuple[np.ndarray, np.ndarray]:
+    import control
+
     if isinstance(Q, (int, float, np.integer, np.floating)):
         return np.array([float(Q)]), np.array([1.0])
     if not isinstance(Q, control.TransferFunction) or Q.ninputs != 1 or Q.noutputs != 1:
@@ -116,6 +122,8 @@ def c0_from_q(a: float, Q: Any) -> control.TransferFunction:
     >>> [round(float(x), 12) for x in c0.num[0][0]], [round(float(x), 12) for x in c0.den[0][0]]
     ([2.2, 1.0], [1.0, -0.2])
     """
+    import control
+
     a = check_a(a)
     n, d = _q_polynomials(Q)
     n = np.concatenate([np.zeros(d.size - n.size), n])
