@@ -120,6 +120,7 @@ def sample_path(
     max_step: float = np.inf,
     active: Callable[[np.ndarray], np.ndarray] | None = None,
     max_passes: int = 60,
+    max_points: int = 100_000,
 ) -> Samples:
     """Sample ``func`` along the path until argument increments are below ``max_angle``.
 
@@ -137,9 +138,10 @@ def sample_path(
     active : callable, optional
         Maps values ``(m, len)`` to a boolean ``(m, len)`` mask of where the bound applies (e.g.
         only where ``|G|`` is not negligible); an interval is checked when either end is active.
-    max_passes : int
-        Bisection passes; intervals still violating the bound after the last pass, or narrower
-        than ``1e-13·(1 + |t|)``, are reported in ``Samples.stuck``.
+    max_passes, max_points : int
+        Bisection passes and points per piece; intervals still violating the bound after the
+        last pass (or at the point budget), or narrower than ``1e-13·(1 + |t|)``, are reported
+        in ``Samples.stuck``.
     """
     all_s, all_v, stuck = [], [], []
     for index, piece in enumerate(pieces):
@@ -150,7 +152,7 @@ def sample_path(
             width = np.diff(t)
             small = width <= 1e-13 * (1.0 + np.abs(t[:-1]))
             split = bad & ~small
-            if not split.any():
+            if not split.any() or t.size + np.count_nonzero(split) > max_points:
                 break
             mids = 0.5 * (t[:-1] + t[1:])[split]
             vm = np.atleast_2d(func(piece.points(mids)))

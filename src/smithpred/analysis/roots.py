@@ -27,6 +27,10 @@ from .stability import is_pole
 
 __all__ = ["rightmost_roots"]
 
+#: Roots with ``|e^(-s θ_max)|`` above ``e^20`` (about 5·10^8) are out of reach: there the
+#: characteristic function is a difference of huge terms and double precision cannot locate them.
+_EXP_LIMIT = 20.0
+
 
 def _chebyshev(n: int) -> tuple[np.ndarray, np.ndarray]:
     """Extremal Chebyshev nodes ``x_j = cos(jπ/n)`` and the differentiation matrix."""
@@ -71,31 +75,36 @@ def _generator(form: RetardedForm, degree: int) -> np.ndarray:
     return big
 
 
-def _newton(form: RetardedForm, s: complex, iterations: int = 60) -> complex:
-    """Newton on ``det T``; stops at convergence or when steps stop shrinking (noise floor)."""
+def _newton(form: RetardedForm, s: complex, iterations: int = 60) -> complex | None:
+    """Newton on ``det T``, stopping at convergence or at the noise floor (steps that stop
+    shrinking); None unless the last step was below ``10^-6·(1 + |s|)`` (a double root
+    converges linearly and stalls near ``sqrt(eps)``)."""
     previous = np.inf
     for _ in range(iterations):
         try:
             step = 1.0 / np.trace(np.linalg.solve(form.matrix(s), form.derivative(s)))
         except np.linalg.LinAlgError:
             return s
-        if not np.isfinite(step) or abs(step) > 2.0 * previous:
-            return s
+        if not np.isfinite(step):
+            return None
+        if abs(step) > 2.0 * previous:
+            break
         s = s - step
-        if abs(step) <= 1e-13 * (1.0 + abs(s)):
-            return s
         previous = abs(step)
-    return s
+        if previous <= 1e-13 * (1.0 + abs(s)):
+            return s
+    return s if previous <= 1e-6 * (1.0 + abs(s)) else None
 
 
 def _multiplicity(sys, center: complex, radius: float) -> int:
     """Number of roots of ``χ`` inside the circle ``|s − center| = radius``."""
     samples = sample_path([Piece("arc", 0.0, 2 * np.pi, 0.0, radius)],
                           lambda s: characteristic_phase(sys, s + center))
-    return int(round(winding_increments(samples.values[0]) / (2 * np.pi)))
+    turns = winding_increments(samples.values[0]) / (2 * np.pi)
+    return int(round(turns)) if np.isfinite(turns) else 0
 
 
-def rightmost_roots(closed_loop: Any, n: int = 6, degree: int = 48,
+def rightmost_roots(closed_loop: Any, n: int = 6, degree: int = 32,
                     keep_hidden: bool = False) -> np.ndarray:
     """The ``n`` rightmost characteristic roots of a system with delays.
 
@@ -116,7 +125,9 @@ def rightmost_roots(closed_loop: Any, n: int = 6, degree: int = 48,
     -------
     numpy.ndarray
         Complex roots sorted by decreasing real part (then increasing imaginary part), each
-        repeated by its multiplicity; fewer than ``n`` if the discretisation found fewer.
+        repeated by its multiplicity; fewer than ``n`` if the discretisation found fewer, or if
+        the others lie so far left (``Re s < −20/θ_max``) that double precision cannot
+        locate them.
 
     Examples
     --------
@@ -147,21 +158,26 @@ def rightmost_roots(closed_loop: Any, n: int = 6, degree: int = 48,
 
 def _refined_roots(sys, form: RetardedForm, eig: np.ndarray, n: int,
                    keep_hidden: bool) -> np.ndarray:
-    """Newton-refine the rightmost discretised eigenvalues, group, count, filter hidden modes."""
+    """Newton-refine the discretised eigenvalues rightmost first, until ``n`` roots are found
+    and every remaining candidate lies to their left; group, count, drop hidden modes."""
     eig = eig[np.argsort(-eig.real)]
-    pool = eig[: min(eig.size, 4 * n + 2 * sys.nstates + 10)]
-    refined = [_newton(form, complex(z)) for z in pool if z.imag >= -1e-9 * (1 + abs(z))]
-    refined = sorted((r for r in refined if np.isfinite(r)), key=lambda r: -r.real)
+    eig = eig[eig.imag >= -1e-9 * (1 + np.abs(eig))]
+    theta_max = float(form.thetas[-1])
     groups: list[complex] = []
-    for r in refined:
-        if not any(abs(r - g) <= 1e-6 * (1 + abs(g)) for g in groups):
-            groups.append(r)
     out: list[complex] = []
-    for g in groups:
-        if abs(g.imag) <= 1e-9 * (1 + abs(g)):
-            g = complex(g.real, 0.0)
-        if not keep_hidden and not is_pole(sys, g):
+    for z in eig[: 400]:
+        if len(out) >= n and z.real < min(r.real for r in out) - 1e-6 * (1 + abs(z)):
+            break
+        r = _newton(form, complex(z))
+        if r is None or -r.real * theta_max > _EXP_LIMIT or any(abs(r - g) <= 1e-6 * (1 + abs(g)) for g in groups):
             continue
-        mult = max(_multiplicity(sys, g, 1e-5 * (1 + abs(g))), 1)
-        out.extend([g] * mult if g.imag == 0 else [g, g.conjugate()] * mult)
+        groups.append(r)
+        if abs(r.imag) <= 1e-9 * (1 + abs(r)):
+            r = complex(r.real, 0.0)
+        if r.imag < 0 or (not keep_hidden and not is_pole(sys, r)):
+            continue
+        mult = _multiplicity(sys, r, 1e-5 * (1 + abs(r)))
+        if mult < 1:
+            continue
+        out.extend([r] * mult if r.imag == 0 else [r, r.conjugate()] * mult)
     return np.array(out, dtype=complex)

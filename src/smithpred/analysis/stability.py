@@ -67,13 +67,23 @@ class StabilityReport:
 
 
 def is_pole(sys: DelayLTI, s0: complex) -> bool:
-    """True when the transfer matrix of ``sys`` is unbounded at ``s0`` (see module docstring)."""
+    """True when the transfer matrix of ``sys`` is unbounded at ``s0`` (see module docstring).
+
+    ``‖G‖`` is compared at distances ``10^-4`` and ``10^-3`` (times ``1 + |s0|``) in four
+    directions; the largest growth decides (a direction towards a nearby pole with an opposite
+    residue can hide the growth, the others do not).
+    """
     scale = 1.0 + abs(s0)
-    near = np.linalg.norm(np.atleast_1d(sys.evaluate(s0 + 1e-4 * scale)))
-    far = np.linalg.norm(np.atleast_1d(sys.evaluate(s0 + 1e-3 * scale)))
-    if not np.isfinite(near):
+    directions = np.array([1.0, -1.0, 1j, -1j])
+    points = np.concatenate([s0 + 1e-4 * scale * directions, s0 + 1e-3 * scale * directions])
+    try:
+        values = np.atleast_1d(sys.evaluate(points))
+    except np.linalg.LinAlgError:
         return True
-    return bool(near > 3.0 * far)
+    norms = np.linalg.norm(values.reshape(-1, points.size), axis=0)
+    if not np.all(np.isfinite(norms)):
+        return True
+    return bool(np.max(norms[:4] / np.maximum(norms[4:], 1e-300)) > 3.0)
 
 
 def _omega_max(sys: DelayLTI) -> tuple[float, float]:
