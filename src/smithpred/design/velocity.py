@@ -14,8 +14,9 @@ The thesis's four designs are presets of this one (2.3.1 (2.10), 2.3.2 (2.16)-(2
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
+from types import MappingProxyType
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -76,9 +77,9 @@ class VelocityDesign:
         Condition number of the (equilibrated) solved linear system.
     name : str
         The thesis section for presets ("2.3.1", ...), "general" otherwise.
-    coefficients : dict of str to float
+    coefficients : mapping of str to float
         The thesis's named coefficients of the preset (e.g. b, c of (2.18)); empty for the
-        general design.
+        general design. Read-only, like the arrays.
     """
 
     a: float
@@ -94,7 +95,14 @@ class VelocityDesign:
     conditions: tuple[InterpolationCondition, ...]
     condition_number: float
     name: str = "general"
-    coefficients: dict[str, float] = field(default_factory=dict)
+    coefficients: Mapping[str, float] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "coefficients", MappingProxyType(dict(self.coefficients)))
+        for name in ("free_poles", "closed_loop_poles", "T0_numerator", "T0_real_zeros"):
+            arr = np.array(getattr(self, name), copy=True)
+            arr.setflags(write=False)
+            object.__setattr__(self, name, arr)
 
     def verify(self) -> ConditionResiduals:
         """Residuals of every interpolation condition, evaluated with the exact exponential.
