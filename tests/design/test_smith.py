@@ -166,6 +166,10 @@ def test_bad_smith_predictor_input():
         SmithPredictor(control.tf([1.0], [1.0, 1.0]), 20.0)
     with pytest.raises(InvalidParameterError, match="Td_hat"):
         SmithPredictor(d, 20.0, -0.2)
+    with pytest.raises(InvalidParameterError, match="Td_hat"):
+        SmithPredictor(d, 20.0, "0.2s")
+    with pytest.raises(InvalidParameterError, match="K_hat"):
+        SmithPredictor(d, "big")
     with pytest.raises(InvalidSystemError, match="design_or_C0"):
         SmithPredictor("C0", 20.0, 0.2)
     with pytest.raises(InvalidSystemError, match="modes_hat"):

@@ -148,7 +148,10 @@ class SmithPredictor:
                     "Td_hat", None, "is required when C0 is given directly (no design has it)"
                 )
             object.__setattr__(self, "Td_hat", design.Td_hat)
-        td = float(self.Td_hat)
+        try:
+            td = float(self.Td_hat)
+        except (TypeError, ValueError) as exc:
+            raise InvalidParameterError("Td_hat", self.Td_hat, "must be a number >= 0") from exc
         if not math.isfinite(td) or td < 0:
             raise InvalidParameterError("Td_hat", self.Td_hat, "must be finite and >= 0 seconds")
         object.__setattr__(self, "Td_hat", td)
