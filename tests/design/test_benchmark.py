@@ -18,6 +18,7 @@ from scipy.optimize import minimize_scalar
 from scipy.special import lambertw
 
 import smithpred as sp
+from smithpred.analysis import is_stable, margins, stability_report
 from smithpred.design.benchmark import (
     THESIS_BENCHMARK_TR,
     MatausekMicic,
@@ -27,6 +28,7 @@ from smithpred.design.benchmark import (
     thesis_benchmark,
 )
 from smithpred.errors import InvalidParameterError, InvalidSystemError
+from smithpred.simulate import step_response
 
 W = np.logspace(-3, 3, 241)
 
@@ -160,29 +162,64 @@ def test_error_loop_is_the_inner_characteristic_equation():
 # ---------------------------------------------------------------- step load, simulation
 def test_step_load_is_rejected_in_simulation():
     K, L, Tr = 20.0, 0.2, 2.0
-    mm = matausek_micic(K, L, Tr)
-    T = _loop(mm, _integrating(K, L))
-    S = T.pade(6)
+    T = _loop(matausek_micic(K, L, Tr), _integrating(K, L))
+    assert is_stable(T)
     t = np.linspace(0.0, 30.0, 3001)
-    out = control.forced_response(S[:, 1], t, np.ones_like(t)).outputs
-    y, u = out[0], out[1]
+    r = step_response(T, t, input="d")  # exact delays
+    y, u = r.output("y_out"), r.output("u")
     assert np.max(np.abs(y)) > 0.1  # the load does move the output ...
     assert abs(y[-1]) < 1e-4  # ... and is rejected: zero steady-state error
     assert u[-1] == pytest.approx(-1.0, abs=1e-4)  # the controller cancels the load torque
+    # independent check with a Padé(6) rational model (away from the delay's edge at t = L,
+    # where a Padé step response is poor)
+    S = T.pade(6)
+    y_pade = control.forced_response(S[0, 1], t, np.ones_like(t)).outputs
+    assert np.max(np.abs(y - y_pade)[t > 1.0]) < 5e-3
+
+
+def test_nominal_setpoint_step_is_delayed_first_order():
+    # y(t) = 1 − e^(−(t − L)/Tr) for t ≥ L, exactly (exact-delay simulation)
+    K, L, Tr = 20.0, 0.2, 2.0
+    T = _loop(matausek_micic(K, L, Tr), _integrating(K, L))
+    t = np.linspace(0.0, 10.0, 1001)
+    y = step_response(T, t, input="r").output("y_out")
+    ref = np.where(t >= L, 1.0 - np.exp(-(t - L) / Tr), 0.0)
+    assert np.max(np.abs(y - ref)) < 1e-6
 
 
 def test_thesis_tr_reproduces_the_settling_time():
     # Thesis §3.1: 2% settling time of the benchmark = 13.12 s. For e^(−Ls)/(Tr s + 1) it is
     # L + Tr ln 50; THESIS_BENCHMARK_TR is chosen so. Check with the thesis arm (R̂ε^(-1), ε = 1e-3).
     assert 0.2 + THESIS_BENCHMARK_TR * math.log(50.0) == pytest.approx(13.12, abs=1e-12)
-    mm = thesis_benchmark()
-    T = _loop(mm, sp.FlexibleArm.thesis().transfer_function())
-    S = T.pade(6)
-    t = np.linspace(0.0, 20.0, 20001)
-    y = control.forced_response(S[:, 0], t, np.ones_like(t)).outputs[0]
+    T = _loop(thesis_benchmark(), sp.FlexibleArm.thesis().transfer_function())
+    assert is_stable(T)
+    t = np.linspace(0.0, 20.0, 4001)
+    y = step_response(T, t, input="r").output("y_out")
     outside = np.nonzero(np.abs(y - 1.0) > 0.02)[0]
     settling = t[outside[-1] + 1]
     assert settling == pytest.approx(13.12, abs=0.02)
+
+
+def test_shared_realisation_has_no_hidden_axis_mode():
+    # The block diagram realised once: no hidden root at s = 0 (two separate path blocks would
+    # carry an extra copy of the model integrator, see the module docstring).
+    T = _loop(thesis_benchmark(), sp.FlexibleArm.thesis().transfer_function())
+    report = stability_report(T)
+    assert report.stable and report.hidden_axis_roots == ()
+
+
+def test_feedback_path_is_the_loop_gain_for_the_margins():
+    # G = P · feedback_path: the margins of the thesis benchmark on the thesis arm; VM checked
+    # against min |1 + G(jω)| on a dense grid computed here.
+    arm = sp.FlexibleArm.thesis()
+    mm = thesis_benchmark()
+    G = sp.series(mm.feedback_path, arm.transfer_function())
+    m = margins(G)
+    assert m.stable
+    w = np.logspace(-2, 3, 20001)
+    vm = np.min(np.abs(1 + G.frequency_response(w)))
+    assert m.vector_margin == pytest.approx(vm, rel=1e-4)
+    assert 0.3 < m.vector_margin < 1.0
 
 
 # ---------------------------------------------------------------- flexible arm, Fig. 3.1

@@ -14,6 +14,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import smithpred as sp
+from smithpred.analysis import is_stable
 from smithpred.design import constant_ramp_rejection, constant_rejection
 from smithpred.design.position import (
     PositionDesign,
@@ -22,6 +23,7 @@ from smithpred.design.position import (
     position_loop,
 )
 from smithpred.errors import InvalidParameterError, InvalidSystemError
+from smithpred.simulate import step_response
 
 W = np.logspace(-3, 3, 241)
 _ARM = sp.FlexibleArm.thesis()
@@ -249,23 +251,28 @@ def test_different_position_delay_estimate_keeps_interpolation():
 
 
 # ---------------------------------------------------------------- thesis runs, Figs. 3.11–3.14
-def _step(T: sp.DelayLTI, t: np.ndarray) -> np.ndarray:
+def _pade_step(T: sp.DelayLTI, t: np.ndarray) -> np.ndarray:
     """Unit step r_p → outputs, by a 6th-order Padé rational model (python-control)."""
     S = T.pade(6)
     return control.forced_response(S[:, 0], t, np.ones_like(t)).outputs
 
 
 def test_nominal_step_matches_closed_form_step():
-    # Independent reference: step of the rational closed form H·T_p, delayed by Td.
+    # Independent reference: step of the rational closed form H·T_p (matrix exponential,
+    # python-control), shifted by the exact delay Td = 0.2 s; simulated with exact delays.
     v = constant_rejection(1.0, 0.2)
     D = position_indirect(v, 5.0)
     H = sp.tf([1.0], [1.0, 1.0])
     T = position_loop(_integrator_plant(20.0, 0.2), _cv(v.C0, 20.0, 0.2), D, H=H)
     t = np.linspace(0.0, 15.0, 1501)
-    y = _step(T, t)[0]
+    y = step_response(T, t, input="r_p").output("position")
     rational = control.tf(D.Tp_numerator, D.Tp_denominator) * control.tf([1.0], [1.0, 1.0])
-    ref = control.forced_response(rational, t, (t >= 0.2).astype(float)).outputs
-    assert np.max(np.abs(y - ref)) < 5e-3  # Padé(6) of a 0.2 s delay, step input
+    ref = np.zeros_like(t)
+    late = t >= 0.2 - 1e-12
+    ref[late] = control.step_response(rational, T=t[late] - t[late][0]).outputs
+    assert np.max(np.abs(y - ref)) < 1e-5
+    # and the Padé(6) rational model agrees to its own accuracy
+    assert np.max(np.abs(_pade_step(T, t)[0] - ref)) < 5e-3
 
 
 _RUNS = {
@@ -282,14 +289,19 @@ _RUNS = {
 @pytest.mark.parametrize("run", list(_RUNS))
 @pytest.mark.parametrize(("make", "p"), [(position_direct, 30.0), (position_indirect, 5.0)])
 def test_thesis_runs_track_the_step(run, make, p):
+    # §3.4: velocity design 2.3.1 (a = 1), Cv with R̂ε^(-1) of the nominal arm (ε = 1e-3),
+    # position reference filter ω_h = 1 rad/s; the thesis shows the runs track the step
+    # (Figs. 3.11–3.14, no numbers given). Exact stability and exact-delay simulation.
     v = constant_rejection(1.0, 0.2)
-    Cv = _cv(v.C0, 20.0, 0.2, _ARM.approximate_inverse(1e-3))
-    T = position_loop(_RUNS[run], Cv, make(v, p), H=sp.tf([1.0], [1.0, 1.0]))
-    t = np.linspace(0.0, 25.0, 2501)
-    pos, vel, _ = _step(T, t)
+    Cv = sp.SmithPredictor(v, 20.0, modes_hat=_ARM, eps=1e-3)
+    T = position_loop(_RUNS[run], Cv, make(v, p), H=sp.design.reference_filter(1.0))
+    assert is_stable(T)
+    t = np.linspace(0.0, 20.0, 1001)
+    r = step_response(T, t, input="r_p")
+    pos, vel = r.output("position"), r.output("velocity")
     assert abs(pos[-1] - 1.0) < 1e-4
     assert np.max(np.abs(pos[t > 15] - 1.0)) < 3e-3
-    assert np.max(pos) < 1.15  # overshoot about 8% (direct) / 10% (indirect) in these runs
+    assert 1.05 < np.max(pos) < 1.15  # overshoot about 8% (direct) / 10% (indirect)
     assert abs(vel[-1]) < 1e-4
 
 
