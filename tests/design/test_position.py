@@ -243,6 +243,13 @@ def test_generalised_to_design_2_3_2(make):
     assert D.interpolation_residual() < 1e-10
 
 
+def test_design_arrays_are_read_only():
+    D = position_direct(constant_rejection(1.0, 0.2), 30.0)
+    for arr in (D.poles, D.Tp_numerator, D.Tp_denominator, D.outer_numerator):
+        with pytest.raises(ValueError):
+            arr[0] = 0.0
+
+
 def test_different_position_delay_estimate_keeps_interpolation():
     v = constant_rejection(1.0, 0.2)
     D = position_direct(v, 10.0, Td_hat=0.25)

@@ -221,12 +221,15 @@ def _finish(approach: Approach, p: float, Td_hat: float, velocity_design: Any,
         inner_poles = np.asarray(known, dtype=complex)
         if np.all(inner_poles.imag == 0):
             inner_poles = inner_poles.real
-    poles = np.concatenate([inner_poles, [-p, -p]])
+    arrays = [np.concatenate([inner_poles, [-p, -p]]), np.polymul(n, outer_num),
+              np.polymul(d, np.poly([-p, -p])), np.array(outer_num, dtype=float)]
+    for a in arrays:
+        a.setflags(write=False)
+    poles, Tp_num, Tp_den, outer = arrays
     return PositionDesign(
         approach=approach, p=p, Td_hat=Td_hat, velocity_design=velocity_design,
-        Pp1=control.tf(n, d), C0p=C0p, q=q, Cp=Cp, poles=poles,
-        Tp_numerator=np.polymul(n, outer_num), Tp_denominator=np.polymul(d, np.poly([-p, -p])),
-        outer_numerator=outer_num,
+        Pp1=control.tf(n, d), C0p=C0p, q=q, Cp=Cp, poles=poles, Tp_numerator=Tp_num,
+        Tp_denominator=Tp_den, outer_numerator=outer,
     )
 
 
