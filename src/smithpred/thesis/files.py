@@ -24,8 +24,10 @@ from .compare import fmt
 from .result import DataTable, Item
 
 __all__ = [
+    "freeze_layout",
     "figure_png",
     "figure_svg",
+    "render_figure",
     "csv_text",
     "markdown_table",
     "cell_text",
@@ -35,13 +37,21 @@ __all__ = [
     "write_bytes",
 ]
 
-_RC = {"svg.hashsalt": "smithpred", "svg.fonttype": "path", "path.simplify": False}
+_RC = {"svg.hashsalt": "smithpred", "svg.fonttype": "path"}
 PNG_DPI = 110
+
+
+def freeze_layout(fig: Figure) -> None:
+    """Run the figure's layout engine once and keep the result (later saves skip it)."""
+    FigureCanvasAgg(fig)
+    if fig.get_layout_engine() is not None:
+        fig.canvas.draw()
+        fig.set_layout_engine("none")
 
 
 def figure_png(fig: Figure) -> bytes:
     """The figure as PNG bytes (no date or software stamp)."""
-    FigureCanvasAgg(fig)
+    freeze_layout(fig)
     buf = io.BytesIO()
     with matplotlib.rc_context(_RC):
         fig.savefig(buf, format="png", dpi=PNG_DPI, metadata={"Software": None})
@@ -50,11 +60,16 @@ def figure_png(fig: Figure) -> bytes:
 
 def figure_svg(fig: Figure) -> bytes:
     """The figure as SVG bytes (fixed ids, no date)."""
-    FigureCanvasAgg(fig)
+    freeze_layout(fig)
     buf = io.BytesIO()
     with matplotlib.rc_context(_RC):
         fig.savefig(buf, format="svg", metadata={"Date": None, "Creator": None})
     return buf.getvalue()
+
+
+def render_figure(fig: Figure) -> tuple[bytes, bytes]:
+    """PNG and SVG bytes of a figure (runs in a worker process during :func:`reproduce`)."""
+    return figure_png(fig), figure_svg(fig)
 
 
 def _cell(v: Any) -> str:

@@ -30,10 +30,8 @@ ENTRY_MODULES: tuple[str, ...] = (
     "fig_3_5",
     "fig_3_6",
     "table_3_1",
-    "fig_3_7",
     "fig_3_8",
     "fig_3_9",
-    "fig_3_10",
     "fig_3_11",
     "fig_3_12",
     "fig_3_13",
@@ -63,8 +61,8 @@ def entries() -> tuple[Entry, ...]:
                  for name in ENTRY_MODULES)
 
 
-def build_items(ctx: ThesisContext,
-                progress: Callable[[str], None] | None = None) -> tuple[Item, ...]:
+def build_items(ctx: ThesisContext, progress: Callable[[str], None] | None = None,
+                on_item: Callable[[Item], None] | None = None) -> tuple[Item, ...]:
     """Build every entry with the shared context, reporting one line per entry.
 
     Parameters
@@ -74,6 +72,8 @@ def build_items(ctx: ThesisContext,
     progress : callable, optional
         Called with one line per entry: id, title and the seconds it took (the first entry to
         need a shared computation pays for it).
+    on_item : callable, optional
+        Called with each item as soon as it is built (e.g. to start rendering its figure).
     """
     items = []
     start = time.perf_counter()
@@ -85,4 +85,6 @@ def build_items(ctx: ThesisContext,
             progress(f"{entry.id:<16} {now - t0:6.2f} s  (total {now - start:6.2f} s)  "
                      f"{entry.title}")
         items.append(item)
+        if on_item is not None:
+            on_item(item)
     return tuple(items)

@@ -12,13 +12,16 @@ Layout of the output folder::
 
 from __future__ import annotations
 
+import multiprocessing
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
+from concurrent.futures import Future, ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..errors import InvalidParameterError
 from .context import ThesisContext
-from .files import csv_text, figure_png, figure_svg, markdown_table, results_json, write_bytes
+from .files import csv_text, markdown_table, render_figure, results_json, write_bytes
 from .page import report_html, report_markdown
 from .registry import build_items
 from .result import Item
@@ -45,8 +48,14 @@ def _meta(quick: bool) -> dict[str, object]:
     return {"quick": quick, "version": __version__, "thesis": "Taşdelen, Bilkent 2013"}
 
 
-def write_report(items: tuple[Item, ...], out_dir: Path, *, quick: bool) -> tuple[Path, ...]:
-    """Write every file of the report for ``items`` into ``out_dir``; return the paths."""
+def write_report(items: tuple[Item, ...], out_dir: Path, *, quick: bool,
+                 rendered: Mapping[str, tuple[bytes, bytes]] | None = None) -> tuple[Path, ...]:
+    """Write every file of the report for ``items`` into ``out_dir``; return the paths.
+
+    ``rendered`` maps item ids to already rendered (PNG, SVG) bytes; missing figures are
+    rendered here.
+    """
+    rendered = dict(rendered or {})
     out_dir = Path(out_dir)
     meta = _meta(quick)
     written: list[Path] = []
@@ -59,9 +68,10 @@ def write_report(items: tuple[Item, ...], out_dir: Path, *, quick: bool) -> tupl
     pngs: dict[str, bytes] = {}
     for it in items:
         if it.figure is not None:
-            pngs[it.id] = figure_png(it.figure)
-            put(f"figures/{it.id}.png", pngs[it.id])
-            put(f"figures/{it.id}.svg", figure_svg(it.figure))
+            png, svg = rendered[it.id] if it.id in rendered else render_figure(it.figure)
+            pngs[it.id] = png
+            put(f"figures/{it.id}.png", png)
+            put(f"figures/{it.id}.svg", svg)
         if it.data is not None:
             put(f"data/{it.id}.csv", csv_text(it.data))
         if it.table is not None:
@@ -74,7 +84,8 @@ def write_report(items: tuple[Item, ...], out_dir: Path, *, quick: bool) -> tupl
 
 
 def reproduce(out_dir: str | Path = "report", *, quick: bool = False,
-              progress: Callable[[str], None] | None = None) -> ReproduceSummary:
+              progress: Callable[[str], None] | None = None,
+              workers: int = 2) -> ReproduceSummary:
     """Recompute every figure and table of thesis Chapters 2–3 and write the report.
 
     Parameters
@@ -84,17 +95,33 @@ def reproduce(out_dir: str | Path = "report", *, quick: bool = False,
     quick : bool
         Coarser grids (same code paths), for CI.
     progress : callable, optional
-        Receives one line per figure/table with its elapsed time, then one line per phase.
+        Receives one line per figure/table with its elapsed time, then one for the writing.
+    workers : int
+        Processes rendering the figures (PNG and SVG) while the next entries are computed;
+        0 renders in this process. The files are the same either way.
 
     Returns
     -------
     ReproduceSummary
     """
+    if not isinstance(workers, int) or workers < 0:
+        raise InvalidParameterError("workers", workers, "must be an integer >= 0")
     start = time.perf_counter()
     ctx = ThesisContext(Settings(quick=quick))
-    items = build_items(ctx, progress)
+    futures: dict[str, Future] = {}
+    if workers:
+        with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+            def submit(item: Item) -> None:
+                if item.figure is not None:
+                    futures[item.id] = pool.submit(render_figure, item.figure)
+
+            items = build_items(ctx, progress, submit)
+            rendered = {k: f.result() for k, f in futures.items()}
+    else:
+        items = build_items(ctx, progress)
+        rendered = {}
     t_write = time.perf_counter()
-    files = write_report(items, Path(out_dir), quick=quick)
+    files = write_report(items, Path(out_dir), quick=quick, rendered=rendered)
     end = time.perf_counter()
     if progress is not None:
         progress(f"{'write':<16} {end - t_write:6.2f} s  (total {end - start:6.2f} s)  "
