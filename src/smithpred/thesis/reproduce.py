@@ -103,9 +103,16 @@ def reproduce(out_dir: str | Path = "report", *, quick: bool = False,
     Returns
     -------
     ReproduceSummary
+
+    Raises
+    ------
+    InvalidParameterError
+        If ``out_dir`` is an existing file or ``workers`` is not a non-negative integer.
     """
     if not isinstance(workers, int) or workers < 0:
         raise InvalidParameterError("workers", workers, "must be an integer >= 0")
+    if Path(out_dir).exists() and not Path(out_dir).is_dir():
+        raise InvalidParameterError("out_dir", str(out_dir), "must be a folder (or not exist yet)")
     start = time.perf_counter()
     ctx = ThesisContext(Settings(quick=quick))
     futures: dict[str, Future] = {}
