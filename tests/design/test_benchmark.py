@@ -25,6 +25,7 @@ from smithpred.design.benchmark import (
     PDFilter,
     default_disturbance_gain,
     matausek_micic,
+    pd_disturbance_controller,
     thesis_benchmark,
 )
 from smithpred.errors import InvalidParameterError, InvalidSystemError
@@ -159,6 +160,48 @@ def test_error_loop_is_the_inner_characteristic_equation():
     assert abs(1 + K0 * Kv * np.exp(-L * s0) / s0) < 1e-12
 
 
+def _argument_count(g, x0, x1, y0, y1, n=100_000):
+    """Zeros of the entire function g inside a rectangle (argument principle, dense sampling)."""
+    edges = [np.linspace(x0 + 1j * y0, x1 + 1j * y0, n), np.linspace(x1 + 1j * y0, x1 + 1j * y1, n),
+             np.linspace(x1 + 1j * y1, x0 + 1j * y1, n), np.linspace(x0 + 1j * y1, x0 + 1j * y0, n)]
+    v = g(np.concatenate(edges))
+    return np.sum(np.diff(np.unwrap(np.angle(v)))) / (2 * np.pi)
+
+
+def test_pd_rule_gives_a_triple_root_at_minus_two_over_L():
+    # f(s) = s + k(1 + Td s) e^(−Ls), k = K̂ K0, without the filter: f = f' = f'' = 0 at −2/L.
+    Kv, L = 20.0, 0.2
+    pd = pd_disturbance_controller(Kv, L)
+    k, Td = Kv * pd.K0, pd.Td
+    assert Td == pytest.approx(L / 4) and pd.K0 == pytest.approx(4 / (math.e**2 * Kv * L))
+    s0 = -2.0 / L
+    e = np.exp(-L * s0)
+    f = s0 + k * (1 + Td * s0) * e
+    df = 1 + k * e * (Td - L * (1 + Td * s0))
+    d2f = k * L * e * (L * (1 + Td * s0) - 2 * Td)
+    assert max(abs(f), abs(df), abs(d2f)) < 1e-12
+    # zeros of g = f·e^(Ls) (entire): three in a small box around −2/L, none to its right
+    def g(s):
+        return s * np.exp(L * s) + k * (1 + Td * s)
+
+    assert _argument_count(g, s0 - 0.3, s0 + 0.3, -0.3, 0.3) == pytest.approx(3.0, abs=1e-6)
+    assert abs(_argument_count(g, s0 + 0.3, 30.0, -3000.0, 3000.0, n=400_000)) < 1e-6
+
+
+def test_pd_rule_rejects_loads_faster_than_the_proportional_rule():
+    # The load response also carries the set-point mode e^(−t/Tr) (y/d contains
+    # 1 − e^(−Ls)/(Tr s + 1)), with an amplitude ∝ 1/K0; simulate long enough for it to die.
+    K, L, Tr = 20.0, 0.2, 2.0
+    t = np.linspace(0.0, 30.0, 3001)
+    iae = {}
+    for name, cd in (("P", None), ("PD", pd_disturbance_controller(K, L, filter_ratio=0.1))):
+        T = _loop(matausek_micic(K, L, Tr, disturbance_controller=cd), _integrating(K, L))
+        y = step_response(T, t, input="d").output("y_out")
+        assert abs(y[-1]) < 1e-4
+        iae[name] = np.sum(np.abs(y)) * (t[1] - t[0])
+    assert iae["PD"] < 0.8 * iae["P"]
+
+
 # ---------------------------------------------------------------- step load, simulation
 def test_step_load_is_rejected_in_simulation():
     K, L, Tr = 20.0, 0.2, 2.0
@@ -283,6 +326,9 @@ def test_bad_types_and_pd():
     assert err.value.name == "Tf"
     with pytest.raises(InvalidParameterError):
         PDFilter(0.0)
+    with pytest.raises(InvalidParameterError) as err:
+        pd_disturbance_controller(20.0, 0.2, filter_ratio=0.0)
+    assert err.value.name == "filter_ratio"
     with pytest.raises(InvalidParameterError) as err:
         matausek_micic(20.0, 0.2, 2.0, modes_hat=sp.FlexibleArm.thesis(), eps=0.1)
     assert err.value.name == "eps"

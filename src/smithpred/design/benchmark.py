@@ -65,6 +65,7 @@ __all__ = [
     "PDFilter",
     "default_disturbance_gain",
     "matausek_micic",
+    "pd_disturbance_controller",
     "thesis_benchmark",
 ]
 
@@ -143,6 +144,46 @@ def default_disturbance_gain(K_hat: float, L: float) -> float:
     0.09197
     """
     return 1.0 / (math.e * _positive("K_hat", K_hat) * _positive("L", L))
+
+
+def pd_disturbance_controller(K_hat: float, L: float, filter_ratio: float = 0.1) -> PDFilter:
+    """A PD disturbance controller by the same rule: a triple root, at ``s = −2/L``.
+
+    For ``C_d = K0 (1 + Td s)`` (no filter) the inner equation
+    ``f(s) = s + k (1 + Td s) e^(−Ls) = 0``, ``k = K̂ K0``, has a triple root where
+    ``f = f' = f'' = 0``. With ``E = k e^(−Ls)``: ``f = 0`` gives ``E (1 + Td s) = −s``; then
+    ``f' = 1 + E Td − L E (1 + Td s) = 0`` gives ``1 + Td s = −1/(Ls)``; and
+    ``f'' = k L e^(−Ls) (L (1 + Td s) − 2 Td) = 0`` gives ``s = −1/(2 Td)``. Together
+    ``Td = L/4``, ``s = −2/L`` and ``K0 = 4/(e² K̂ L)``: twice the decay rate of the
+    proportional rule. The neutral root chain of this equation lies at
+    ``Re s = ln(k Td)/L = −2/L`` as well (approached from the left), and no root lies to the
+right of ``−2/L`` (checked by the argument principle in the tests). A filter
+    ``Tf = filter_ratio · Td`` (needed for a proper controller) moves the roots somewhat to the
+    right (for ``filter_ratio = 0.1``, ``K̂ = 20``, ``L = 0.2``: about ``−7.5 ± 3.1j`` instead of
+    ``−10``; the proportional rule gives ``−5``).
+
+    Parameters
+    ----------
+    K_hat, L : float
+        Model gain and dead time (> 0).
+    filter_ratio : float
+        ``Tf/Td`` (> 0).
+
+    Returns
+    -------
+    PDFilter
+
+    Examples
+    --------
+    >>> pd = pd_disturbance_controller(20.0, 0.2)
+    >>> round(pd.K0, 6), pd.Td, round(pd.Tf, 6)
+    (0.135335, 0.05, 0.005)
+    """
+    K_hat = _positive("K_hat", K_hat)
+    L = _positive("L", L)
+    ratio = _positive("filter_ratio", filter_ratio)
+    Td = L / 4.0
+    return PDFilter(K0=4.0 / (math.e**2 * K_hat * L), Td=Td, Tf=ratio * Td)
 
 
 def _disturbance_system(value: Any, K_hat: float, L: float) -> DelayLTI:
@@ -263,7 +304,8 @@ def matausek_micic(K_hat: float, L: float, Tr: float, disturbance_controller: An
     disturbance_controller : None, float, PDFilter or system, optional
         ``C_d``. None (default): proportional ``K0 = 1/(e K̂ L)`` (double root of the error loop
         at ``−1/L``, see the module docstring); a number: that proportional gain; a
-        :class:`PDFilter`; or any SISO system.
+        :class:`PDFilter` (e.g. :func:`pd_disturbance_controller`, a triple root at ``−2/L``);
+        or any SISO system.
     modes_hat : FlexibleArm, optional
         Estimated arm; its ``R̂ε^(-1) = approximate_inverse(eps)`` precedes the plant (Fig. 3.1).
     eps : float
