@@ -243,6 +243,22 @@ def test_generalised_to_design_2_3_2(make):
     assert D.interpolation_residual() < 1e-10
 
 
+@pytest.mark.parametrize("make", [position_direct, position_indirect])
+def test_generalised_to_design_2_3_3(make):
+    # Not in the thesis: design 2.3.3 (a = 1, e = 2, f = 3, ω_d = 1.5; complex T0 poles).
+    v = sp.design.constant_sinusoid_rejection(a=1.0, e=2.0, f=3.0, omega_d=1.5, Td_hat=0.2)
+    p = 4.0
+    D = make(v, p)
+    s = 1j * W
+    C0 = _tf_at(v.C0, s)
+    outer = p * (2 * s + p) if make is position_direct else (2 * p + p * p * 0.2) * s + p * p
+    ref = C0 / (s + C0) * outer / (s + p) ** 2 * np.exp(-0.2 * s)
+    T = position_loop(_integrator_plant(20.0, 0.2), _cv(v.C0, 20.0, 0.2), D)
+    np.testing.assert_allclose(T["position", "r_p"].frequency_response(W), ref, rtol=1e-8)
+    np.testing.assert_allclose(np.sort_complex(D.poles),
+                               np.sort_complex(np.r_[v.closed_loop_poles, -p, -p]), atol=1e-9)
+
+
 def test_design_arrays_are_read_only():
     D = position_direct(constant_rejection(1.0, 0.2), 30.0)
     for arr in (D.poles, D.Tp_numerator, D.Tp_denominator, D.outer_numerator):

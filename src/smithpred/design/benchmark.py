@@ -18,7 +18,10 @@ in Fig. 3.1. With the plant ``Kv e^(−Ls)/s`` the model error obeys ``e = Gm (d
     \\frac{y}{r} = \\frac{e^{-Ls}}{T_r s + 1},\\qquad
     \\frac{y}{d} = \\frac{P}{1 + C_d P}\\Bigl(1 - \\frac{e^{-Ls}}{T_r s + 1}\\Bigr),
 
-so a constant load is rejected (``y/d(0) = 0``). The equivalent two-degree-of-freedom form,
+so a constant load is rejected (``y/d(0) = 0``). Because the model error ``e`` also enters
+``u_r``, the load response carries the set-point mode ``e^(−t/Tr)`` as well, with an amplitude
+about ``1/K0`` for a unit step load (``C_d = K0``): a slow ``Tr`` makes load recovery slow. The
+equivalent two-degree-of-freedom form,
 valid for any true plant, is ``u = Csp (1 + C_d Gm) r − (C_d + Csp (1 + C_d Gm)) y`` with
 ``Csp = K_r s/(s + K_r K_v (1 − e^(−Ls)))``: these are :attr:`MatausekMicic.reference_path`
 and :attr:`MatausekMicic.feedback_path`. Both contain the model integrator's pole at ``s = 0``
