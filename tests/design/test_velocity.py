@@ -176,13 +176,14 @@ def test_every_condition_holds(problem):
 def test_cv_has_the_internal_model_poles(problem):
     # |Cv| is unbounded at every disturbance root, with the right order: |Cv(s0 + δ)| ~ δ^(−m).
     # The ratio |Cv(s0 + δ/10)|/|Cv(s0 + δ)| is 10^m up to an O(δ) Laurent correction; a factor
-    # of 2 either way still tells m from m ± 1.
+    # of 2 either way still tells m from m ± 1. Near s = 0 the realised FIR (1/s)(1 − e^(−T̂d s))
+    # loses relative accuracy like eps/(|s| T̂d), which a double pole amplifies: δ = 1e-2 there.
     d = internal_model_design(**problem)
     cv = sp.SmithPredictor(d, 3.0).Cv
-    roots = [(0.0, problem["system_type"])] if problem["system_type"] else []
-    roots += [(1j * w, m) for w, m in problem["sinusoids"]]
-    for s0, m in roots:
-        ratio = pole_order_ratio(cv.evaluate, s0, 3e-3)
+    roots = [(0.0, problem["system_type"], 1e-2)] if problem["system_type"] else []
+    roots += [(1j * w, m, 3e-3) for w, m in problem["sinusoids"]]
+    for s0, m, delta in roots:
+        ratio = pole_order_ratio(cv.evaluate, s0, delta)
         assert 10.0**m / 2 < ratio < 2 * 10.0**m, (s0, m, ratio)
 
 
