@@ -5,7 +5,8 @@ The method of Taşdelen (Bilkent, 2013), with exact time delays: see README.md.
 
 from importlib.metadata import PackageNotFoundError, version
 
-from . import design, errors
+from . import analysis, design, errors
+from .analysis import *  # noqa: F403
 from .design import SmithPredictor, position_loop, reference_filter, velocity_loop
 from .lti import (
     DelayLTI,
@@ -56,3 +57,4 @@ __all__ = [
     "velocity_loop",
     "vstack",
 ]
+__all__ += ["analysis", *analysis.__all__]

@@ -1,5 +1,18 @@
-"""Frequency-domain performance and robustness of delay loops (thesis 3.2.2, 3.3)."""
+"""Frequency-domain performance and robustness of delay loops (thesis 3.2.2, 3.3).
 
+Margins of loops with delays (:func:`margins`), Nyquist data, the disturbance transfer
+``T_yd``, exact stability verdicts (:func:`is_stable`) and characteristic roots
+(:func:`rightmost_roots`) of systems with delays, the vector-margin map of Fig. 3.7, multiplicative
+uncertainty and robust stability over parameter families (3.5)-(3.6), with every sweep able to run
+on any ``concurrent.futures.Executor``.
+"""
+
+from .loops import (
+    complementary_sensitivity,
+    disturbance_magnitude,
+    disturbance_transfer,
+    loop_gain,
+)
 from .margins import GainCrossover, Margins, PhaseCrossover, margins
 from .nyquist import NyquistData, nyquist_data
 from .roots import rightmost_roots
@@ -11,7 +24,11 @@ __all__ = [
     "NyquistData",
     "PhaseCrossover",
     "StabilityReport",
+    "complementary_sensitivity",
+    "disturbance_magnitude",
+    "disturbance_transfer",
     "is_stable",
+    "loop_gain",
     "margins",
     "nyquist_data",
     "rightmost_roots",

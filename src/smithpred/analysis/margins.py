@@ -16,8 +16,9 @@ For the loop gain ``G = P·Cv`` (3.3):
   ``k > 1`` (None where there is none);
 - vector margin ``VM = min_ω |1 + G(jω)|`` (3.4), ``= 1/M_s``.
 
-Crossovers are bracketed on :func:`.nyquist.loop_frequency_grid` and refined with Brent's method
-on ``log|G(jω)|`` and ``Im G(jω)``; the VM by bounded minimisation around the grid minimum.
+Crossovers are bracketed on :func:`.nyquist.loop_frequency_grid` and refined on ``log|G(jω)|``
+and ``Im G(jω)`` (all brackets at once, Illinois regula falsi); the VM by bounded minimisation
+around the grid minimum.
 """
 
 from __future__ import annotations
@@ -27,7 +28,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from scipy.optimize import brentq, minimize_scalar
+from scipy.optimize import minimize_scalar
 
 from ..lti import feedback
 from .nyquist import loop_frequency_grid, siso
@@ -100,6 +101,32 @@ def _brackets(values: np.ndarray) -> np.ndarray:
     return np.flatnonzero(finite & (np.sign(values[:-1]) * np.sign(values[1:]) < 0))
 
 
+def _illinois(f, a: np.ndarray, b: np.ndarray, iterations: int = 100) -> np.ndarray:
+    """Roots of ``f`` in the brackets ``[a_k, b_k]`` (sign change), all at once: the Illinois
+    variant of regula falsi, to a relative width of ``4·eps`` (superlinear, never leaves the
+    bracket)."""
+    a, b = np.array(a, dtype=float), np.array(b, dtype=float)
+    if a.size == 0:
+        return a
+    fa, fb = f(a), f(b)
+    for _ in range(iterations):
+        active = np.abs(b - a) > 4 * np.finfo(float).eps * np.abs(b)
+        if not active.any():
+            break
+        with np.errstate(invalid="ignore", divide="ignore"):
+            c = b - fb * (b - a) / (fb - fa)
+        bad = ~np.isfinite(c) | (c <= np.minimum(a, b)) | (c >= np.maximum(a, b))
+        c = np.where(bad, 0.5 * (a + b), c)
+        c = np.where(active, c, b)
+        fc = f(c)
+        flip = fc * fb < 0
+        a, fa = np.where(flip, b, a), np.where(flip, fb, 0.5 * fa)
+        b, fb = c, fc
+        done = fc == 0
+        a, fa = np.where(done, c, a), np.where(done, fc, fa)
+    return b
+
+
 def margins(G: Any, omega_min: float | None = None, omega_max: float | None = None) -> Margins:
     """Gain, phase, delay and vector margins of a SISO loop gain with delays.
 
@@ -128,27 +155,20 @@ def margins(G: Any, omega_min: float | None = None, omega_max: float | None = No
     w = loop_frequency_grid(sys, omega_min, omega_max)
     g = sys.frequency_response(w)
 
-    def response(x: float) -> complex:
-        return complex(sys.evaluate(1j * x))
-
     with np.errstate(divide="ignore"):
         logmag = np.log(np.abs(g))
-    crossings = []
-    for i in _brackets(logmag):
-        wc = brentq(lambda x: math.log(abs(response(x))), w[i], w[i + 1], xtol=1e-14,
-                    rtol=4 * np.finfo(float).eps)
-        pm = float(np.angle(-response(wc)))
-        crossings.append(GainCrossover(float(wc), math.degrees(pm),
-                                       float(np.mod(pm, 2 * np.pi) / wc)))
-    phase = []
-    for i in _brackets(g.imag):
-        if g.real[i] >= 0 and g.real[i + 1] >= 0:
-            continue
-        wp = brentq(lambda x: response(x).imag, w[i], w[i + 1], xtol=1e-14,
-                    rtol=4 * np.finfo(float).eps)
-        value = response(wp)
-        if value.real < 0 and abs(value.imag) <= 1e-6 * abs(value):
-            phase.append(PhaseCrossover(float(wp), float(1.0 / abs(value))))
+    i = _brackets(logmag)
+    wc = _illinois(lambda x: np.log(np.abs(sys.frequency_response(x))), w[i], w[i + 1])
+    pm = np.angle(-sys.frequency_response(wc)) if wc.size else np.zeros(0)
+    crossings = [GainCrossover(float(x), math.degrees(p), float(np.mod(p, 2 * np.pi) / x))
+                 for x, p in zip(wc, pm, strict=True)]
+    i = _brackets(g.imag)
+    i = i[(g.real[i] < 0) | (g.real[i + 1] < 0)]
+    wp = _illinois(lambda x: sys.frequency_response(x).imag, w[i], w[i + 1])
+    values = sys.frequency_response(wp) if wp.size else np.zeros(0, dtype=complex)
+    keep = (values.real < 0) & (np.abs(values.imag) <= 1e-6 * np.abs(values))
+    phase = [PhaseCrossover(float(x), float(1.0 / abs(v)))
+             for x, v in zip(wp[keep], values[keep], strict=True)]
     below = [p for p in phase if p.gain_factor < 1]
     above = [p for p in phase if p.gain_factor > 1]
     lower = max(below, key=lambda p: p.gain_factor) if below else None

@@ -74,6 +74,17 @@ def _scales(sys: DelayLTI) -> np.ndarray:
     return scales if scales.size else np.ones(1)
 
 
+def _extend_low(sys: DelayLTI, lo: float) -> float:
+    """Lower ``lo`` by decades while ``|G|`` below it still changes and is below ``10^4`` (an
+    integrator's crossover ``ω = K`` is not a scale of the realisation)."""
+    for _ in range(12):
+        g = np.abs(sys.frequency_response([lo, lo / 10]))
+        if g[0] >= 1e4 or abs(np.log10(g[1] / g[0])) < 1e-3:
+            break
+        lo /= 10
+    return lo
+
+
 def loop_frequency_grid(G: Any, omega_min: float | None = None,
                         omega_max: float | None = None) -> np.ndarray:
     """Adapted frequency grid for a SISO loop gain (see the module docstring)."""
@@ -83,6 +94,8 @@ def loop_frequency_grid(G: Any, omega_min: float | None = None,
     hi = 1e2 * float(np.max(scales)) if omega_max is None else float(omega_max)
     if not (0 < lo < hi and np.isfinite(hi)):
         raise InvalidParameterError("omega range", (lo, hi), "need 0 < omega_min < omega_max")
+    if omega_min is None:
+        lo = _extend_low(sys, lo)
     if omega_max is None and sys.ndelays:
         coarse = np.geomspace(lo, hi, 2000)
         big = np.flatnonzero(np.abs(sys.frequency_response(coarse)) >= GAIN_FLOOR)

@@ -169,14 +169,17 @@ def _refined_roots(sys, form: RetardedForm, eig: np.ndarray, n: int,
         if len(out) >= n and z.real < min(r.real for r in out) - 1e-6 * (1 + abs(z)):
             break
         r = _newton(form, complex(z))
-        if r is None or -r.real * theta_max > _EXP_LIMIT or any(abs(r - g) <= 1e-6 * (1 + abs(g)) for g in groups):
+        if r is None or -r.real * theta_max > _EXP_LIMIT:
+            continue
+        if any(abs(r - g) <= 1e-6 * (1 + abs(g)) for g in groups):
             continue
         groups.append(r)
-        if abs(r.imag) <= 1e-9 * (1 + abs(r)):
-            r = complex(r.real, 0.0)
+        radius = 1e-5 * (1 + abs(r))
+        if abs(r.imag) < radius:
+            r = complex(r.real, 0.0)   # a real root, or a cluster straddling the real axis
         if r.imag < 0 or (not keep_hidden and not is_pole(sys, r)):
             continue
-        mult = _multiplicity(sys, r, 1e-5 * (1 + abs(r)))
+        mult = _multiplicity(sys, r, radius)
         if mult < 1:
             continue
         out.extend([r] * mult if r.imag == 0 else [r, r.conjugate()] * mult)
