@@ -82,6 +82,7 @@ def test_results_json_is_sorted_and_has_the_comparison():
 def test_pages_escape_and_embed():
     html = report_html([_item()], {"quick": True, "version": "0"})
     assert "data:image/png;base64," in html and "Explained &lt;here&gt;." in html
-    assert html.count('class="differs"') == 2  # the full table and the item's own rows
+    assert html.count('<tr class="differs"') == 2  # the full table and the item's own rows
+    assert '<ul class="differs">' in html  # the list of differences
     md = report_markdown([_item()], {"quick": False, "version": "0"})
     assert "q \\| pipe" in md and "figures/fig-9.9.png" in md

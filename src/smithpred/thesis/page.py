@@ -62,6 +62,10 @@ def report_markdown(items: Sequence[Item], meta: Mapping[str, Any]) -> str:
            f"smithpred {meta.get('version', '')}. "
            f"{len(items)} figures/tables/sections, comparison: {match} match, "
            f"{differs} differ.\n",
+           "## Where the thesis and smithpred differ\n",
+           "\n".join(f"- **{r.quantity}**: thesis {r.thesis}, ours {r.smithpred}. {r.note}"
+                     for it in items for r in it.comparison if r.status == "differs")
+           + "\n",
            "## Comparison with the thesis\n",
            _md_rows([r for it in items for r in it.comparison])]
     for it in items:
@@ -91,7 +95,9 @@ td.status{font-weight:600;white-space:nowrap}tr.match td.status{color:#1a7f37}
 tr.differs td.status{color:#b35900}
 img{max-width:100%;height:auto;border:1px solid #eee}
 .files{font-size:.85em;color:#555}.summary{background:#f6f8fa;padding:.6em 1em;border-radius:6px}
-nav ol{columns:2;font-size:.9em}code{font-size:.9em}
+nav ol{columns:2;column-gap:2.5em;font-size:.9em}nav li{break-inside:avoid;margin-bottom:.15em}
+code{font-size:.9em}col.q{width:24%}col.t{width:17%}col.o{width:19%}col.s{width:6%}
+tr.group td{background:#eef2f7;font-weight:600}ul.differs li{margin-bottom:.35em}
 """
 
 
@@ -99,14 +105,41 @@ def _h(text: str) -> str:
     return html.escape(text, quote=True)
 
 
+def _html_row(r: ComparisonRow) -> str:
+    return (f'<tr class="{r.status}"><td>{_h(r.quantity)}</td><td>{_h(r.thesis)}</td>'
+            f'<td>{_h(r.smithpred)}</td><td class="status">{r.status}</td>'
+            f"<td>{_h(r.note)}</td></tr>")
+
+
+def _html_table_of_rows(body: str) -> str:
+    return ('<table><colgroup><col class="q"><col class="t"><col class="o"><col class="s">'
+            "<col></colgroup><thead><tr><th>quantity</th><th>thesis</th><th>smithpred</th>"
+            f"<th>status</th><th>note</th></tr></thead><tbody>{body}</tbody></table>")
+
+
 def _html_rows(rows: Sequence[ComparisonRow]) -> str:
-    body = "".join(
-        f'<tr class="{r.status}"><td>{_h(r.quantity)}</td><td>{_h(r.thesis)}</td>'
-        f'<td>{_h(r.smithpred)}</td><td class="status">{r.status}</td><td>{_h(r.note)}</td></tr>'
-        for r in rows
-    )
-    return ("<table><thead><tr><th>quantity</th><th>thesis</th><th>smithpred</th><th>status</th>"
-            f"<th>note</th></tr></thead><tbody>{body}</tbody></table>")
+    return _html_table_of_rows("".join(_html_row(r) for r in rows))
+
+
+def _html_grouped(items: Sequence[Item]) -> str:
+    body = []
+    for it in items:
+        if it.comparison:
+            body.append(f'<tr class="group"><td colspan="5"><a href="#{_h(it.id)}">'
+                        f"{_h(it.title)}</a></td></tr>")
+            body += [_html_row(r) for r in it.comparison]
+    return _html_table_of_rows("".join(body))
+
+
+def _html_differences(items: Sequence[Item]) -> str:
+    entries = [
+        f'<li><a href="#{_h(it.id)}">{_h(r.quantity)}</a>: thesis {_h(r.thesis)}, ours '
+        f"{_h(r.smithpred)}. {_h(r.note)}</li>"
+        for it in items for r in it.comparison if r.status == "differs"
+    ]
+    if not entries:
+        return "<p>No differences.</p>"
+    return f'<ul class="differs">{"".join(entries)}</ul>'
 
 
 def _html_table(table: DataTable) -> str:
@@ -138,8 +171,14 @@ def report_html(items: Sequence[Item], meta: Mapping[str, Any],
         '(<a href="#comparison">table</a>). Files: <a href="report.md">report.md</a>, '
         '<a href="results.json">results.json</a>.</p>',
         f"<nav><ol>{nav}</ol></nav>",
+        '<h2 id="differences">Where the thesis and smithpred differ</h2>',
+        _html_differences(items),
         '<h2 id="comparison">Comparison with the thesis</h2>',
-        _html_rows([r for it in items for r in it.comparison]),
+        "<p>Every number or claim the thesis states in Chapter 3 and its examples, next to ours. "
+        "A printed number matches when ours rounds to it; numbers the thesis read off its own "
+        "simulations match within the tolerance given in the note; qualitative claims state "
+        "the criterion used.</p>",
+        _html_grouped(items),
     ]
     for it in items:
         parts.append(f'<h2 id="{_h(it.id)}">{_h(it.title)}</h2><p>{_h(it.explanation)}</p>')
