@@ -28,7 +28,11 @@ from smithpred.design.benchmark import (
     pd_disturbance_controller,
     thesis_benchmark,
 )
-from smithpred.errors import InvalidParameterError, InvalidSystemError
+from smithpred.errors import (
+    InvalidParameterError,
+    InvalidSystemError,
+    ModellingAssumptionWarning,
+)
 from smithpred.simulate import step_response
 
 W = np.logspace(-3, 3, 241)
@@ -263,6 +267,20 @@ def test_feedback_path_is_the_loop_gain_for_the_margins():
     vm = np.min(np.abs(1 + G.frequency_response(w)))
     assert m.vector_margin == pytest.approx(vm, rel=1e-4)
     assert 0.3 < m.vector_margin < 1.0
+
+
+def test_thesis_benchmark_uses_pd_and_fails_a_combined_corner():
+    # Thesis §3.3: the benchmark is unstable for combined ±20% perturbations. With the PD rule
+    # this corner is unstable; with the proportional rule it is stable (exact verdicts).
+    arm = sp.FlexibleArm.thesis()
+    with pytest.warns(ModellingAssumptionWarning):  # ω̃1 = 92 < ω0 = 114 at this corner
+        corner = arm.with_parameters(K=16.0, Td=0.16, omega_tilde1=92.0, zeta_tilde1=0.176,
+                                     omega1=150.0, zeta1=0.048, omega0=114.0, zeta0=0.12)
+    pd = thesis_benchmark()
+    assert pd.Cd.frequency_response([0.0])[0] == pytest.approx(4 / (math.e**2 * 4.0))
+    assert not is_stable(sp.velocity_loop(corner, pd))
+    assert is_stable(sp.velocity_loop(corner, thesis_benchmark(disturbance_controller=None)))
+    assert is_stable(sp.velocity_loop(arm, pd))
 
 
 # ---------------------------------------------------------------- flexible arm, Fig. 3.1

@@ -47,7 +47,8 @@ proportional ``C_d`` can give (verified in ``tests/design/test_benchmark.py``).
 Default set-point time constant (:data:`THESIS_BENCHMARK_TR`). The thesis reports a 2% settling
 time of 13.12 s for its benchmark (§3.1) but not its ``Tr``. For ``y/r = e^(−Ls)/(Tr s + 1)``
 the 2% settling time is ``L + Tr ln 50``, so with ``L = 0.2`` s the thesis's number gives
-``Tr = (13.12 − 0.2)/ln 50 ≈ 3.303`` s; :func:`thesis_benchmark` uses it.
+``Tr = (13.12 − 0.2)/ln 50 ≈ 3.303`` s; :func:`thesis_benchmark` uses it, with the PD
+disturbance controller of :func:`pd_disturbance_controller` (see there for why).
 """
 
 from __future__ import annotations
@@ -60,6 +61,7 @@ import numpy as np
 
 from ..errors import InvalidParameterError, InvalidSystemError
 from ..lti import DelayLTI, as_delay_lti, connect, delay, gain, tf
+from ..plant import FlexibleArm
 
 __all__ = [
     "THESIS_BENCHMARK_SETTLING_TIME",
@@ -357,9 +359,19 @@ def matausek_micic(K_hat: float, L: float, Tr: float, disturbance_controller: An
                          system=system)
 
 
-def thesis_benchmark(eps: float = 1e-3, modes_hat: Any = None) -> MatausekMicic:
-    """The thesis's benchmark for the arm (3.1)-(3.2): ``K̂ = 20``, ``L = 0.2``,
-    ``Tr = THESIS_BENCHMARK_TR``, default ``C_d``, ``R̂ε^(-1)`` of the thesis arm.
+def thesis_benchmark(eps: float = 1e-3, modes_hat: Any = None,
+                     disturbance_controller: Any = "pd") -> MatausekMicic:
+    """The thesis's benchmark for the arm (3.1)-(3.2), as reconstructed here.
+
+    ``K̂ = 20``, ``L = 0.2``, ``Tr = THESIS_BENCHMARK_TR``, ``R̂ε^(-1)`` of the thesis arm, and
+    by default the PD disturbance controller of :func:`pd_disturbance_controller`.
+
+    Why PD: the thesis attributes the benchmark's constant-load rejection to "derivative action"
+    (§3.2.2) and reports it unstable for combined ±20% perturbations (§3.3, Fig. 3.10). The PD
+    rule reproduces that (25 of the 256 ±20% corners of the 8 parameters give an unstable loop,
+    e.g. K, Td, ω̃1, ζ̃1, ζ1, ζ0 −20% with ω1, ω0 +20%); the proportional rule does not (all 256
+    stable). The set-point response, and so the 13.12 s settling time, does not depend on
+    ``C_d`` for the nominal plant.
 
     Parameters
     ----------
@@ -367,8 +379,12 @@ def thesis_benchmark(eps: float = 1e-3, modes_hat: Any = None) -> MatausekMicic:
         Filter time constant of ``R̂ε^(-1)``.
     modes_hat : FlexibleArm, optional
         Estimated arm; default ``FlexibleArm.thesis()``.
+    disturbance_controller : "pd" or as for :func:`matausek_micic`
+        ``"pd"`` (default): :func:`pd_disturbance_controller` with ``filter_ratio = 0.1``;
+        ``None``: the proportional rule; or any value :func:`matausek_micic` accepts.
     """
-    from ..plant import FlexibleArm
-
     arm = FlexibleArm.thesis() if modes_hat is None else modes_hat
-    return matausek_micic(arm.K, arm.Td, THESIS_BENCHMARK_TR, modes_hat=arm, eps=eps)
+    if isinstance(disturbance_controller, str) and disturbance_controller == "pd":
+        disturbance_controller = pd_disturbance_controller(arm.K, arm.Td)
+    return matausek_micic(arm.K, arm.Td, THESIS_BENCHMARK_TR, disturbance_controller,
+                          modes_hat=arm, eps=eps)
