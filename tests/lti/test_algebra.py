@@ -92,6 +92,9 @@ def test_connect_builds_named_loop_with_delay():
     L = np.exp(-0.2 * s) / s
     assert np.allclose(T["y", "r"].evaluate(s), L / (1 + L), rtol=1e-12)
     assert np.allclose(T["u", "r"].evaluate(s), 0.05 / (1 + L), rtol=1e-12)
+    # listing a same-name connection explicitly does not count it twice
+    T2 = sp.connect([P, C, E], [("y", "ym"), ("u", "u")], inputs=["r"], outputs=["y", "u"])
+    assert np.allclose(T2["y", "r"].evaluate(s), L / (1 + L), rtol=1e-12)
 
 
 def test_inverting_a_delay_system_is_refused_with_advice():

@@ -347,6 +347,8 @@ def connect(blocks: Sequence[Any], connections: Sequence[tuple[str, str]],
             raise DimensionMismatchError(f"connection source {src!r} is not a block output")
         if dst not in uniq_in:
             raise DimensionMismatchError(f"connection destination {dst!r} is not a block input")
+        if src == dst and sign > 0:
+            continue  # already connected by name
         K[uniq_in.index(dst), out_names.index(src)] += sign
     closed = static_feedback(shared, K)
     for name in inputs:
