@@ -156,6 +156,12 @@ class ThesisContext:
         """Forced response from rest (simulate.simulate with the settings' tolerance)."""
         return simulate.simulate(sys, t, u, tol=self.settings.sim_tol)
 
+    @staticmethod
+    def unit_step_info(t: np.ndarray, y: np.ndarray) -> Any:
+        """2 % step metrics of a unit-step response whose exact final value is 1 (every loop
+        here has integral action), rather than the last sample."""
+        return simulate.step_info(t, y, settling_band=0.02, steady_state=1.0)
+
     # ------------------------------------------------------------------ loops
     @cached_property
     def loops(self) -> dict[str, Any]:
@@ -177,7 +183,7 @@ class ThesisContext:
     @cached_property
     def setpoint_info(self) -> dict[str, Any]:
         """2 % step metrics of every set-point response."""
-        return {i: simulate.step_info(r.t, r.y[0]) for i, r in self.setpoint.items()}
+        return {i: self.unit_step_info(r.t, r.y[0]) for i, r in self.setpoint.items()}
 
     # ------------------------------------------------------------------ frequency domain
     @cached_property

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import design, simulate
+from .. import design
 from ..lti import feedback, series, tf
 from .compare import claim_row, fmt
 from .context import ThesisContext
@@ -43,7 +43,7 @@ def build(ctx: ThesisContext) -> Item:
     for wh in OMEGA_H:
         sys = loop if wh is None else series(design.reference_filter(wh), loop)
         y = np.asarray(ctx.step(sys, t).y).ravel()
-        infos.append(simulate.step_info(t, y))
+        infos.append(ctx.unit_step_info(t, y))
         columns["y_no_filter" if wh is None else f"y_omega_h_{wh:g}"] = y
         ax.plot(t, y, label=_label(wh))
     ax.axhline(1.0, color="k", linewidth=0.6, linestyle=":")

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import design, simulate
+from .. import design
 from .compare import fmt, number_row
 from .context import LABELS, SETPOINT_IDS, ThesisContext
 from .plotting import COLORS, new_figure, style_axes
@@ -74,7 +74,7 @@ def build(ctx: ThesisContext) -> Item:
         design.velocity_loop(ctx.arm, ctx.controllers["2.3.3"],
                              H=design.reference_filter(THESIS_OMEGA_H_2_3_3)), t, input="r")
     y_thesis_wh = np.asarray(thesis_wh.y)[0]
-    thesis_info = simulate.step_info(t, y_thesis_wh)
+    thesis_info = ctx.unit_step_info(t, y_thesis_wh)
     fig, axes = new_figure()
     ax = axes[0, 0]
     columns: dict[str, np.ndarray] = {"t": t}

@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import simulate
 from .compare import claim_row, fmt, number_row
 from .context import LABELS, RETUNED_K_HAT, RETUNED_TD_HAT, ThesisContext
 from .plotting import COLORS, new_figure, style_axes
@@ -35,7 +34,7 @@ def build(ctx: ThesisContext) -> Item:
     nominal = np.asarray(ctx.setpoint["2.3.3"].y)
     retuned = np.asarray(ctx.retuned_setpoint.y)
     info_n = ctx.setpoint_info["2.3.3"]
-    info_r = simulate.step_info(t, retuned[0])
+    info_r = ctx.unit_step_info(t, retuned[0])
     fig, axes = new_figure(1, 2, width=11.0)
     for k, (ax, label) in enumerate(zip(axes[0], ("velocity y (rad/s)", "torque demand u"),
                                         strict=True)):

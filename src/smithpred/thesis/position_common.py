@@ -10,7 +10,6 @@ from collections.abc import Mapping
 import numpy as np
 from matplotlib.figure import Figure
 
-from .. import simulate
 from .compare import (
     claim_row,
     fmt,
@@ -113,7 +112,7 @@ def position_item(ctx: ThesisContext, approach: str, item_id: str, title: str) -
     t = ctx.position_time
     resp = ctx.position_nominal[approach]
     y = np.asarray(resp.y)
-    info = simulate.step_info(t, y[0])
+    info = ctx.unit_step_info(t, y[0])
     pd = ctx.position_designs[approach]
     fig = position_figure(t, {"nominal plant": (y, {"color": "tab:blue"})},
                           f"{approach} approach, p = {POSITION_P[approach]:g}, "
@@ -159,7 +158,7 @@ def perturbed_item(ctx: ThesisContext, item_id: str, title: str, arm_true, what:
     for approach in POSITION_P:
         nominal = np.asarray(ctx.position_nominal[approach].y)
         y = np.asarray(ctx.position_response(approach, arm_true).y)
-        info = simulate.step_info(t, y[0])
+        info = ctx.unit_step_info(t, y[0])
         dev = float(np.max(np.abs(y[0] - nominal[0])))
         deviations.append((approach, dev, float(info.settling_time)))
         curves[f"{approach}, {what}"] = (y, {"color": colors[approach]})

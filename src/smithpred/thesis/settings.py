@@ -52,4 +52,4 @@ class Settings:
     @property
     def vm_map_shape(self) -> tuple[int, int]:
         """(number of K values, number of Td values) of the VM map of Fig. 3.7."""
-        return (16, 12) if self.quick else (40, 30)
+        return (24, 18) if self.quick else (60, 45)
