@@ -1,0 +1,191 @@
+"""Output of ``smithpred analyze``: the text progress bar, JSON summaries, CSV tables, figures.
+
+Only formatting and drawing: the numbers come from :mod:`smithpred.analysis` results.
+"""
+
+from __future__ import annotations
+
+import math
+from concurrent.futures import Future
+from pathlib import Path
+from typing import Any, TextIO
+
+import numpy as np
+
+from .armfile import number_json
+
+
+class Progress:
+    """A text progress bar on a stream (stderr): ``VM map [#######.....] 14/23``."""
+
+    def __init__(self, stream: TextIO, width: int = 30) -> None:
+        self.stream = stream
+        self.width = width
+
+    def callback(self, label: str):
+        """A ``callback(done, total)`` that redraws the bar for ``label``."""
+
+        def update(done: int, total: int) -> None:
+            filled = self.width if total <= 0 else int(self.width * done / total)
+            bar = "#" * filled + "." * (self.width - filled)
+            end = "\n" if done >= total else ""
+            self.stream.write(f"\r{label:<14} [{bar}] {done}/{total}{end}")
+            self.stream.flush()
+
+        return update
+
+
+class ProgressExecutor:
+    """A ``concurrent.futures``-style executor that runs each submitted chunk at once, in the
+    calling process, and advances a progress bar: the library's sweeps take any executor, so
+    this reports their progress without changing them."""
+
+    def __init__(self, update, total: int) -> None:
+        self.update = update
+        self.total = total
+        self.done = 0
+
+    def submit(self, func, *args: Any, **kwargs: Any) -> Future:
+        future: Future = Future()
+        try:
+            future.set_result(func(*args, **kwargs))
+        except BaseException as exc:  # handed back through Future.result(), as executors do
+            future.set_exception(exc)
+        self.done += 1
+        self.update(self.done, self.total)
+        return future
+
+
+def margins_json(m: Any) -> dict[str, Any]:
+    """The scalar margins of a :class:`smithpred.analysis.Margins` (None where absent)."""
+    keys = ("gain_margin_lower", "gain_margin_lower_frequency", "gain_margin_upper",
+            "gain_margin_upper_frequency", "phase_margin_deg", "crossover_frequency",
+            "delay_margin_s", "vector_margin", "vector_margin_frequency")
+    out: dict[str, Any] = {"stable": bool(m.stable)}
+    out |= {k: number_json(getattr(m, k)) for k in keys}
+    out["crossovers"] = [
+        {"frequency": c.frequency, "phase_margin_deg": c.phase_margin_deg,
+         "delay_margin_s": number_json(c.delay_margin_s)} for c in m.crossovers
+    ]
+    return out
+
+
+def vm_map_json(vm: Any) -> dict[str, Any]:
+    stable = np.asarray(vm.stable, dtype=bool)
+    values = np.asarray(vm.vm, dtype=float)
+    return {
+        "K": [float(k) for k in vm.K],
+        "Td": [float(t) for t in vm.Td],
+        "vm": [[number_json(v) if s else None for v, s in zip(row, srow, strict=True)]
+               for row, srow in zip(values, stable, strict=True)],
+        "points": int(stable.size),
+        "stable_points": int(stable.sum()),
+    }
+
+
+def robustness_json(rob: Any) -> dict[str, Any]:
+    return {
+        "members": len(rob.members),
+        "stable": int(sum(bool(m.stable) for m in rob.members)),
+        "criterion_met": int(sum(bool(m.criterion_met) for m in rob.members)),
+    }
+
+
+def write_tables(out: Path, result: dict[str, Any], setup: Any) -> None:
+    """``margins.csv``, ``vm_map.csv`` and ``robustness_<family>.csv``."""
+    lines = ["loop,stable,gain_margin_lower,gain_margin_upper,phase_margin_deg,"
+             "crossover_frequency,delay_margin_s,vector_margin,vector_margin_frequency"]
+    for label, m in result["margins"].items():
+        cells = [label, str(bool(m.stable)).lower()] + [
+            _cell(getattr(m, k)) for k in ("gain_margin_lower", "gain_margin_upper",
+                                           "phase_margin_deg", "crossover_frequency",
+                                           "delay_margin_s", "vector_margin",
+                                           "vector_margin_frequency")
+        ]
+        lines.append(",".join(cells))
+    (out / "margins.csv").write_text("\n".join(lines) + "\n", encoding="utf-8")
+    vm = result.get("vm_map")
+    if vm is not None:
+        rows = ["K,Td,vector_margin,stable"]
+        values = np.asarray(vm.vm, dtype=float)
+        stable = np.asarray(vm.stable, dtype=bool)
+        for i, k in enumerate(vm.K):  # vm[i, j] belongs to K[i], Td[j]
+            for j, td in enumerate(vm.Td):
+                rows.append(f"{k:.10g},{td:.10g},{_cell(values[i, j])},"
+                            f"{str(bool(stable[i, j])).lower()}")
+        (out / "vm_map.csv").write_text("\n".join(rows) + "\n", encoding="utf-8")
+
+
+def _cell(value: Any) -> str:
+    if value is None:
+        return ""
+    x = float(value)
+    return f"{x:.10g}" if math.isfinite(x) else ("inf" if x > 0 else "")
+
+
+def write_figures(out: Path, result: dict[str, Any], setup: Any) -> None:
+    """``nyquist.png``, ``disturbance.png`` and, when computed, ``vm_map.png`` and
+    ``robustness.png``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    title = setup.config.source
+    fig, ax = plt.subplots(figsize=(6, 5.5), layout="constrained")
+    for label, data in result["nyquist"].items():
+        # break the curve where it runs off to infinity (poles of Cv at 0 and ±jω of the design)
+        g = np.where(data.magnitude < 1e3, data.response, np.nan)
+        ax.plot(g.real, g.imag, lw=1.2, label=f"{label} plant")
+    circle = np.exp(1j * np.linspace(0, 2 * np.pi, 200))
+    ax.plot(circle.real, circle.imag, "k:", lw=0.8)
+    ax.plot([-1], [0], "r+", ms=12)
+    vmv = result["margins"]["true"].vector_margin
+    ax.plot(-1 + vmv * circle.real, vmv * circle.imag, "r--", lw=0.8, label=f"VM = {vmv:.3g}")
+    ax.set_xlim(-3, 1.5)
+    ax.set_ylim(-2.5, 2.5)
+    ax.set_aspect("equal")
+    ax.set_xlabel("Re G(jω)")
+    ax.set_ylabel("Im G(jω)")
+    ax.set_title(f"{title}: Nyquist plot of G = P·Cv")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="lower left")
+    fig.savefig(out / "nyquist.png", dpi=110)
+    plt.close(fig)
+
+    dist = result["disturbance"]
+    fig, ax = plt.subplots(figsize=(7, 4), layout="constrained")
+    ax.loglog(dist["omega"], dist["magnitude"], lw=1.2)
+    ax.set_xlabel("ω [rad/s]")
+    ax.set_ylabel("|T_yd(jω)|")
+    ax.set_title(f"{title}: load disturbance to velocity (true plant)")
+    ax.grid(True, which="both", alpha=0.3)
+    fig.savefig(out / "disturbance.png", dpi=110)
+    plt.close(fig)
+
+    vm = result.get("vm_map")
+    if vm is not None:
+        _vm_map_figure(plt, out / "vm_map.png", vm, setup)
+
+
+def _vm_map_figure(plt: Any, path: Path, vm: Any, setup: Any) -> None:
+    """VM over (K, Td) with the unstable region blank and the stability boundary (Fig. 3.7)."""
+    K, Td = np.asarray(vm.K), np.asarray(vm.Td)
+    stable = np.asarray(vm.stable, dtype=bool)
+    values = np.where(stable, np.asarray(vm.vm, dtype=float), np.nan)
+    fig, ax = plt.subplots(figsize=(7, 5), layout="constrained")
+    if K.size >= 2 and Td.size >= 2:
+        filled = ax.contourf(Td, K, values, levels=12, cmap="viridis")
+        fig.colorbar(filled, ax=ax, label="vector margin")
+        if stable.any() and not stable.all():
+            ax.contour(Td, K, stable.astype(float), levels=[0.5], colors="r", linewidths=1.5)
+    ax.plot([setup.model.Td], [setup.model.K], "w*", ms=14, mec="k", label="model")
+    ax.plot([setup.true_plant.Td], [setup.true_plant.K], "o", mfc="none", mec="r", ms=10,
+            label="true plant")
+    ax.set_xlabel("true Td [s]")
+    ax.set_ylabel("true K")
+    ax.set_title(f"{setup.config.source}: vector margin, controller fixed (red: stability "
+                 "boundary)", fontsize=9)
+    ax.legend(loc="upper right")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

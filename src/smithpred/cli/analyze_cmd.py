@@ -1,0 +1,169 @@
+"""``smithpred analyze arm.toml --out DIR [--json]``: margins, VM map and robustness verdicts.
+
+* Margins (3.3) of the loop gain G = P·Cv with the true plant (and with the model when they
+  differ): gain-margin interval, phase, delay and vector margins, exact stability.
+* The vector-margin map over the true (K, Td) with the controller fixed (Fig. 3.7).
+* Robust stability (3.5)-(3.6) over the parameter families of [analysis.robustness] built from
+  [plant.uncertainty]: the exact stability verdict of every member and the multiplicative test.
+
+Writes ``analysis.json``, ``margins.csv``, ``vm_map.csv``, ``robustness_<family>.csv`` and the
+figures ``nyquist.png``, ``disturbance.png``, ``vm_map.png``, ``robustness.png`` to DIR; a text
+progress bar goes to stderr during the sweeps. Every number comes from
+:mod:`smithpred.analysis`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .analysis_output import (
+    Progress,
+    ProgressExecutor,
+    margins_json,
+    write_figures,
+    write_tables,
+)
+from .armfile import add_file_argument, check_out, load_setup, prepare_out, print_json
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "analyze",
+        help="analyse an arm file: margins, vector-margin map, robustness verdicts, figures",
+        description="Margins of the true loop, the vector-margin map over (K, Td) and robust "
+        "stability over the parameter families of the arm file; tables, JSON and figures go to "
+        "DIR.",
+    )
+    add_file_argument(p)
+    p.add_argument("--out", type=Path, required=True, help="output directory (created)")
+    p.add_argument("--json", action="store_true", help="print the results as JSON")
+    p.set_defaults(func=run)
+
+
+def analyse(setup: Any, progress: Progress) -> dict[str, Any]:
+    """Every result of the command (nothing written); arrays stay numpy arrays."""
+    from .. import analysis as an
+
+    cfg = setup.config
+    omega = np.asarray(cfg.analysis.frequencies)
+    loops = {"true": setup.true_plant}
+    if cfg.true_plant != cfg.plant:
+        loops["model"] = setup.model
+    result: dict[str, Any] = {"file": cfg.source, "margins": {}, "nyquist": {}}
+    for label, plant in loops.items():
+        G = an.loop_gain(plant, setup.controller)
+        result["margins"][label] = an.margins(G)
+        result["nyquist"][label] = an.nyquist_data(G, omega=omega)
+    result["disturbance"] = {
+        "omega": omega,
+        "magnitude": an.disturbance_magnitude(setup.true_plant, setup.controller, omega),
+    }
+    if cfg.analysis.vm_map_K is not None:
+        result["vm_map"] = _vm_map(setup, progress)
+    result["robustness"] = {
+        family: _robustness(setup, family, omega, progress) for family in cfg.analysis.families
+    }
+    return result
+
+
+def _vm_map(setup: Any, progress: Progress) -> Any:
+    from ..analysis.vmmap import vector_margin_map
+
+    K = np.asarray(setup.config.analysis.vm_map_K)
+    Td = np.asarray(setup.config.analysis.vm_map_Td)
+    chunks = min(Td.size, 20)
+    executor = ProgressExecutor(progress.callback("VM map"), chunks)
+    return vector_margin_map(setup.controller, setup.model, K=K, Td=Td, executor=executor,
+                                chunks=chunks)
+
+
+def _family_members(setup: Any, family: str) -> list[Any]:
+    from .. import analysis as an
+
+    cfg = setup.config
+    rel = cfg.uncertainty.relative
+    if family == "one_at_a_time":
+        return an.one_at_a_time(setup.model, rel=rel)
+    if family == "corners":
+        return an.corners(setup.model, rel=rel)
+    return an.monte_carlo(setup.model, rel=rel, n=cfg.analysis.monte_carlo_n,
+                          seed=cfg.analysis.seed)
+
+
+def _robustness(setup: Any, family: str, omega: np.ndarray, progress: Progress) -> Any:
+    from .. import analysis as an
+
+    members = _family_members(setup, family)
+    return an.robust_stability(setup.controller, setup.model, members, omega=omega,
+                               progress=progress.callback(family))
+
+
+def _print(summary: dict[str, Any]) -> None:
+    rows = [
+        ("stable (exact)", "stable", "{}"),
+        ("gain margin, lower", "gain_margin_lower", "{:.4g}"),
+        ("gain margin, upper", "gain_margin_upper", "{:.4g}"),
+        ("phase margin [deg]", "phase_margin_deg", "{:.4g}"),
+        ("crossover [rad/s]", "crossover_frequency", "{:.4g}"),
+        ("delay margin [s]", "delay_margin_s", "{:.4g}"),
+        ("vector margin", "vector_margin", "{:.4g}"),
+        ("  at [rad/s]", "vector_margin_frequency", "{:.4g}"),
+    ]
+    labels = list(summary["margins"])
+    print(f"{summary['file']}: margins of G = P·Cv (3.3)")
+    print(f"  {'':<22}" + "".join(f"{label + ' plant':>14}" for label in labels))
+    for title, key, fmt in rows:
+        cells = []
+        for label in labels:
+            value = summary["margins"][label][key]
+            cells.append("none" if value is None else fmt.format(value))
+        print(f"  {title:<22}" + "".join(f"{c:>14}" for c in cells))
+    vm = summary.get("vm_map")
+    if vm:
+        print(f"vector-margin map over K in [{vm['K'][0]:g}, {vm['K'][-1]:g}], Td in "
+              f"[{vm['Td'][0]:g}, {vm['Td'][-1]:g}] s: {vm['stable_points']}/{vm['points']} "
+              "points stable")
+    for family, rob in summary["robustness"].items():
+        print(f"robustness, {family}: {rob['members']} plants, {rob['stable']} stable (exact), "
+              f"{rob['criterion_met']} meet |Δm| < 1/|T0| (3.6); verdict: "
+              f"{'robustly stable' if rob['stable'] == rob['members'] else 'NOT robustly stable'}")
+
+
+def run(args: argparse.Namespace) -> int:
+    problem = check_out(args.out, "analyze")
+    if problem:
+        print(problem, file=sys.stderr)
+        return 2
+    setup = load_setup(args)
+    progress = Progress(sys.stderr)
+    result = analyse(setup, progress)
+    summary = _summary(result)
+    out = prepare_out(args.out)
+    write_tables(out, result, setup)
+    write_figures(out, result, setup)
+    (out / "analysis.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
+    if args.json:
+        print_json(summary)
+    else:
+        _print(summary)
+        print(f"wrote analysis.json, tables and figures to {out}")
+    return 0
+
+
+def _summary(result: dict[str, Any]) -> dict[str, Any]:
+    from .analysis_output import robustness_json, vm_map_json
+
+    summary: dict[str, Any] = {
+        "file": result["file"],
+        "margins": {label: margins_json(m) for label, m in result["margins"].items()},
+    }
+    if "vm_map" in result:
+        summary["vm_map"] = vm_map_json(result["vm_map"])
+    summary["robustness"] = {f: robustness_json(r) for f, r in result["robustness"].items()}
+    return summary
