@@ -263,6 +263,16 @@ def test_uncertainty_may_not_push_damping_out_of_range():
     ]
 
 
+def test_robustness_families_need_some_uncertainty():
+    text = edit("relative = 0.2 ", "relative = 0.0 ")
+    assert errors_of(text) == [
+        "analysis.robustness.families: the robustness families need parameter uncertainty: give "
+        "plant.uncertainty.relative (or a parameter's own value) > 0"
+    ]
+    assert parse_config(edit("relative = 0.2 ", "relative = 0.0\nTd = 0.1 ")).uncertainty.relative[
+        "Td"] == 0.1
+
+
 def test_simulation_runs_and_grids():
     assert errors_of(edit('name = "load_step"', 'name = "reference_step"')) == [
         'simulation.runs[2].name = "reference_step": repeats simulation.runs[1]'

@@ -83,11 +83,21 @@ def vm_map_json(vm: Any) -> dict[str, Any]:
     }
 
 
-def robustness_json(rob: Any) -> dict[str, Any]:
+def robustness_json(family: Any, rob: Any) -> dict[str, Any]:
+    """Counts and the worst member of a :class:`smithpred.analysis.RobustStability`."""
+    stable = np.asarray(rob.stable, dtype=bool)
+    peak = np.asarray(rob.peak, dtype=float)
+    worst = int(np.argmax(peak))
     return {
-        "members": len(rob.members),
-        "stable": int(sum(bool(m.stable) for m in rob.members)),
-        "criterion_met": int(sum(bool(m.criterion_met) for m in rob.members)),
+        "members": int(stable.size),
+        "parameters": list(family.names),
+        "stable": int(stable.sum()),
+        "small_gain": int(np.asarray(rob.small_gain, dtype=bool).sum()),
+        "all_stable": bool(rob.all_stable),
+        "robustly_stable_by_3_6": bool(rob.robustly_stable),
+        "worst_peak": number_json(peak[worst]),
+        "worst_member": rob.labels[worst],
+        "unstable_members": [label for label, s in zip(rob.labels, stable, strict=True) if not s],
     }
 
 
@@ -114,6 +124,14 @@ def write_tables(out: Path, result: dict[str, Any], setup: Any) -> None:
                 rows.append(f"{k:.10g},{td:.10g},{_cell(values[i, j])},"
                             f"{str(bool(stable[i, j])).lower()}")
         (out / "vm_map.csv").write_text("\n".join(rows) + "\n", encoding="utf-8")
+    for name, (family, rob) in result["robustness"].items():
+        rows = [",".join(["member", *family.names, "peak_delta_T0", "small_gain", "stable"])]
+        for i, label in enumerate(rob.labels):
+            rows.append(",".join([
+                f'"{label}"', *(f"{v:.10g}" for v in family.values[i]), _cell(rob.peak[i]),
+                str(bool(rob.small_gain[i])).lower(), str(bool(rob.stable[i])).lower(),
+            ]))
+        (out / f"robustness_{name}.csv").write_text("\n".join(rows) + "\n", encoding="utf-8")
 
 
 def _cell(value: Any) -> str:
@@ -166,6 +184,28 @@ def write_figures(out: Path, result: dict[str, Any], setup: Any) -> None:
     vm = result.get("vm_map")
     if vm is not None:
         _vm_map_figure(plt, out / "vm_map.png", vm, setup)
+    if result["robustness"]:
+        _robustness_figure(plt, out / "robustness.png", result["robustness"], setup)
+
+
+def _robustness_figure(plt: Any, path: Path, robustness: dict[str, Any], setup: Any) -> None:
+    """|Δm(jω)| of every member against 1/|T0(jω)| per family (Fig. 3.10)."""
+    fig, axes = plt.subplots(len(robustness), 1, figsize=(7, 3.2 * len(robustness)),
+                             layout="constrained", squeeze=False)
+    for ax, (name, (_, rob)) in zip(axes[:, 0], robustness.items(), strict=True):
+        for row, stable in zip(rob.delta, rob.stable, strict=True):
+            ax.loglog(rob.omega, row, color="tab:red" if stable else "k", lw=0.6, alpha=0.5)
+        ax.loglog(rob.omega, rob.bound, color="tab:blue", lw=1.8, label="1/|T0(jω)|")
+        ax.plot([], [], color="tab:red", lw=0.8, label="|Δm(jω)|, stable member")
+        if not rob.all_stable:
+            ax.plot([], [], color="k", lw=0.8, label="|Δm(jω)|, unstable member")
+        ax.set_title(f"{setup.config.source}: {name} ({len(rob.labels)} plants)", fontsize=9)
+        ax.set_ylabel("magnitude")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(loc="lower right", fontsize=8)
+    axes[-1, 0].set_xlabel("ω [rad/s]")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 def _vm_map_figure(plt: Any, path: Path, vm: Any, setup: Any) -> None:

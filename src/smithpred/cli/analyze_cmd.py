@@ -73,7 +73,7 @@ def analyse(setup: Any, progress: Progress) -> dict[str, Any]:
 
 
 def _vm_map(setup: Any, progress: Progress) -> Any:
-    from ..analysis.vmmap import vector_margin_map
+    from ..analysis import vector_margin_map
 
     K = np.asarray(setup.config.analysis.vm_map_K)
     Td = np.asarray(setup.config.analysis.vm_map_Td)
@@ -87,7 +87,8 @@ def _family_members(setup: Any, family: str) -> list[Any]:
     from .. import analysis as an
 
     cfg = setup.config
-    rel = cfg.uncertainty.relative
+    values = set(cfg.uncertainty.relative.values())
+    rel = values.pop() if len(values) == 1 else cfg.uncertainty.relative
     if family == "one_at_a_time":
         return an.one_at_a_time(setup.model, rel=rel)
     if family == "corners":
@@ -97,11 +98,15 @@ def _family_members(setup: Any, family: str) -> list[Any]:
 
 
 def _robustness(setup: Any, family: str, omega: np.ndarray, progress: Progress) -> Any:
+    """The family and its :class:`smithpred.analysis.RobustStability` verdicts."""
     from .. import analysis as an
 
     members = _family_members(setup, family)
-    return an.robust_stability(setup.controller, setup.model, members, omega=omega,
-                               progress=progress.callback(family))
+    chunks = min(len(members), 20)
+    executor = ProgressExecutor(progress.callback(family), chunks)
+    verdicts = an.robust_stability(setup.controller, setup.model, members, omega=omega,
+                                   executor=executor, chunks=chunks)
+    return members, verdicts
 
 
 def _print(summary: dict[str, Any]) -> None:
@@ -124,15 +129,25 @@ def _print(summary: dict[str, Any]) -> None:
             value = summary["margins"][label][key]
             cells.append("none" if value is None else fmt.format(value))
         print(f"  {title:<22}" + "".join(f"{c:>14}" for c in cells))
+    for label in labels:
+        crossings = summary["margins"][label]["crossovers"]
+        if len(crossings) > 1:  # e.g. around the poles of Cv at ±jω of rejected sinusoids
+            text = "; ".join(f"{c['frequency']:.4g} rad/s (PM {c['phase_margin_deg']:.4g} deg, "
+                             f"DM {c['delay_margin_s']:.4g} s)" for c in crossings)
+            print(f"  gain crossovers, {label} plant: {text}")
     vm = summary.get("vm_map")
     if vm:
         print(f"vector-margin map over K in [{vm['K'][0]:g}, {vm['K'][-1]:g}], Td in "
               f"[{vm['Td'][0]:g}, {vm['Td'][-1]:g}] s: {vm['stable_points']}/{vm['points']} "
               "points stable")
     for family, rob in summary["robustness"].items():
+        verdict = "all stable" if rob["all_stable"] else "NOT all stable"
         print(f"robustness, {family}: {rob['members']} plants, {rob['stable']} stable (exact), "
-              f"{rob['criterion_met']} meet |Δm| < 1/|T0| (3.6); verdict: "
-              f"{'robustly stable' if rob['stable'] == rob['members'] else 'NOT robustly stable'}")
+              f"{rob['small_gain']} meet |Δm| < 1/|T0| (3.6), worst max|Δm T0| = "
+              f"{rob['worst_peak']:.3g} ({rob['worst_member']}): {verdict}")
+        if rob["unstable_members"]:
+            print(f"  unstable: {', '.join(rob['unstable_members'][:8])}"
+                  + (" ..." if len(rob["unstable_members"]) > 8 else ""))
 
 
 def run(args: argparse.Namespace) -> int:
@@ -165,5 +180,7 @@ def _summary(result: dict[str, Any]) -> dict[str, Any]:
     }
     if "vm_map" in result:
         summary["vm_map"] = vm_map_json(result["vm_map"])
-    summary["robustness"] = {f: robustness_json(r) for f, r in result["robustness"].items()}
+    summary["robustness"] = {
+        f: robustness_json(*pair) for f, pair in result["robustness"].items()
+    }
     return summary

@@ -94,6 +94,13 @@ def parse_config(text: str, source: str = "<string>") -> ArmConfig:
     simulation = _simulation(root.table("simulation"), issues)
     analysis = _analysis(root.table("analysis"), issues)
     root.finish()
+    complete = plant and uncertainty and len(uncertainty.relative) == len(plant.parameter_names())
+    if analysis and analysis.families and complete and not any(uncertainty.relative.values()):
+        issues.add(
+            "analysis.robustness.families",
+            "the robustness families need parameter uncertainty: give plant.uncertainty.relative "
+            "(or a parameter's own value) > 0",
+        )
     parts = (plant, true_plant, uncertainty, design, controller, filt, simulation, analysis)
     if issues or None in parts:
         raise ConfigError(source, issues.items)
