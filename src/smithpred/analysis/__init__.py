@@ -7,6 +7,7 @@ uncertainty and robust stability over parameter families (3.5)-(3.6), with every
 on any ``concurrent.futures.Executor``.
 """
 
+from .families import PlantFamily, arm_response, corners, monte_carlo, one_at_a_time
 from .loops import (
     complementary_sensitivity,
     disturbance_magnitude,
@@ -17,20 +18,38 @@ from .margins import GainCrossover, Margins, PhaseCrossover, margins
 from .nyquist import NyquistData, nyquist_data
 from .roots import rightmost_roots
 from .stability import StabilityReport, is_stable, stability_report
+from .uncertainty import (
+    MultiplicativeUncertainty,
+    RobustStability,
+    multiplicative_uncertainty,
+    robust_stability,
+)
+from .vmmap import VectorMarginMap, vector_margin_map
 
 __all__ = [
     "GainCrossover",
     "Margins",
+    "MultiplicativeUncertainty",
     "NyquistData",
     "PhaseCrossover",
+    "PlantFamily",
+    "RobustStability",
     "StabilityReport",
+    "VectorMarginMap",
+    "arm_response",
     "complementary_sensitivity",
+    "corners",
     "disturbance_magnitude",
     "disturbance_transfer",
     "is_stable",
     "loop_gain",
     "margins",
+    "monte_carlo",
+    "multiplicative_uncertainty",
     "nyquist_data",
+    "one_at_a_time",
     "rightmost_roots",
+    "robust_stability",
     "stability_report",
+    "vector_margin_map",
 ]

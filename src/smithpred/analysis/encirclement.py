@@ -55,14 +55,15 @@ class LoopPath:
 
 
 def loop_path(open_loop: DelayLTI, k_max: float, extra_delay: float = 0.0,
-              radius: float = 1e-6, max_angle: float = 0.25) -> LoopPath:
+              max_angle: float = 0.25) -> LoopPath:
     """Sample the indented path for ``k·e^(−sΔ)·open_loop(s)``, ``k ≤ k_max``, ``Δ ≤ extra_delay``.
 
     The argument of ``open_loop`` moves by less than ``max_angle`` between neighbouring points
     wherever ``k_max |L| ≥ 1/20``, and axis steps are at most ``max_angle/extra_delay``, so the
     argument of every member moves by less than ``2·max_angle`` there.
     """
-    report = stability_report(open_loop, radius=radius)
+    report = stability_report(open_loop)
+    radius = report.radius
     indent = sorted({abs(r.imag) for r in report.axis_poles + report.hidden_axis_roots
                      if abs(r.imag) > 2 * radius})
     lam = np.abs(np.linalg.eigvals(open_loop.A)) if open_loop.nstates else np.zeros(1)
@@ -85,7 +86,8 @@ def loop_path(open_loop: DelayLTI, k_max: float, extra_delay: float = 0.0,
 
 def crossing_table(values: np.ndarray, path: LoopPath,
                    refine: Callable[[np.ndarray, np.ndarray], np.ndarray] | None = None,
-                   iterations: int = 4) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                   k_range: tuple[float, float] = (0.0, np.inf), iterations: int = 4
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Crossings of the negative real axis by each row of ``values`` (loop gains on the path).
 
     Parameters
@@ -97,6 +99,9 @@ def crossing_table(values: np.ndarray, path: LoopPath,
         ``refine(rows, omega)`` evaluates the exact loop gain of the given rows at frequencies
         (vectorised over pairs); crossings on the axis are then located by ``iterations`` steps of
         regula falsi on ``Im L`` instead of linear interpolation.
+    k_range : (float, float)
+        The gains of interest; only crossings whose interpolated gain ``1/|x|`` lies within a
+        factor of 2 of this range are refined (the others count for all or none of them).
 
     Returns
     -------
@@ -114,8 +119,11 @@ def crossing_table(values: np.ndarray, path: LoopPath,
     x = re[rows, cols] + t * (re[rows, cols + 1] - re[rows, cols])
     direction = np.where(im[rows, cols + 1] > im[rows, cols], 2.0, -2.0)
     on_axis = path.on_axis[cols] & path.on_axis[cols + 1]
-    if refine is not None and np.any(on_axis & (x < 0)):
-        sel = np.flatnonzero(on_axis & (x < 0))
+    with np.errstate(divide="ignore"):
+        near = (x < 0) & (1.0 / np.abs(x) >= 0.5 * k_range[0]) & (
+            1.0 / np.abs(x) <= 2.0 * k_range[1])
+    if refine is not None and np.any(on_axis & near):
+        sel = np.flatnonzero(on_axis & near)
         x[sel] = _refine(refine, rows[sel], path.s[cols[sel]].imag,
                          path.s[cols[sel] + 1].imag, iterations)
     keep = x < 0

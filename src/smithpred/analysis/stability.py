@@ -100,16 +100,18 @@ def _omega_max(sys: DelayLTI) -> tuple[float, float]:
     )
 
 
-def stability_report(system: Any, radius: float = 1e-6) -> StabilityReport:
+def stability_report(system: Any, radius: float | None = None) -> StabilityReport:
     """Exact stability of a system with delays (characteristic roots, hidden modes excluded).
 
     Parameters
     ----------
     system : DelayLTI or system-like
         Typically a closed loop such as :func:`smithpred.velocity_loop`'s.
-    radius : float
+    radius : float, optional
         Radius of the indentations around imaginary-axis roots (rad/s); roots closer than this
-        to the axis are treated as on it.
+        to the axis are treated as on it. By default ``10^-6``, then ``10^-4`` and ``10^-2`` if
+        the characteristic function is too flat on the smaller circle to be resolved (a root of
+        high multiplicity at 0, e.g. an open loop with three integrators and the hidden FIR root).
 
     Returns
     -------
@@ -122,6 +124,17 @@ def stability_report(system: Any, radius: float = 1e-6) -> StabilityReport:
     """
     sys = as_delay_lti(system)
     check_retarded(sys)
+    if radius is not None:
+        return _report(sys, float(radius))
+    for r in (1e-6, 1e-4):
+        try:
+            return _report(sys, r)
+        except IllConditionedError:
+            continue
+    return _report(sys, 1e-2)
+
+
+def _report(sys: DelayLTI, radius: float) -> StabilityReport:
     if sys.nstates == 0:
         return StabilityReport(True, 0, (), (), radius)
 
@@ -131,6 +144,8 @@ def stability_report(system: Any, radius: float = 1e-6) -> StabilityReport:
     axis_poles: list[complex] = []
     hidden: list[complex] = []
     circle = sample_path(circle_path(0.0, radius), func)
+    if circle.stuck:
+        raise IllConditionedError(f"χ is not resolved on the circle of radius {radius} at 0")
     if round(winding_increments(circle.values[0]) / (2 * np.pi)) > 0:
         (axis_poles if is_pole(sys, 0.0) else hidden).append(0j)
 

@@ -141,7 +141,7 @@ def _columns(task: tuple) -> tuple[np.ndarray, np.ndarray]:
     def refine(rows: np.ndarray, omega: np.ndarray) -> np.ndarray:
         return np.exp(-1j * omega * td[rows]) * base.evaluate(1j * omega)
 
-    rows, gains, weights = crossing_table(curves, path, refine)
+    rows, gains, weights = crossing_table(curves, path, refine, (float(k.min()), float(k.max())))
     z = unstable_counts(rows, gains, weights, td.size, k, path.rhp_poles)  # (ntd, nk)
     # |1 + kL| >= 999 wherever k_min |L| > 1000: those points can never hold the minimum
     use = path.on_axis & (np.abs(values) * k.min() <= 1e3)

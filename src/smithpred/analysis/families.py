@@ -1,0 +1,171 @@
+"""Parameter families of the flexible arm for robustness studies (thesis 3.3, MATH.md §8).
+
+A :class:`PlantFamily` holds a nominal :class:`~smithpred.FlexibleArm` and a table of parameter
+values (one row per member, one column per parameter name of
+:meth:`~smithpred.FlexibleArm.parameters`). The thesis varies each of the 8 parameters of
+(3.1)-(3.2) by ±20% (:func:`one_at_a_time`); :func:`corners` takes all ``2^8`` combined corners of
+that box and :func:`monte_carlo` uniform samples of it. ±20% moves ω̃1 = 115 above ω1 = 125 and
+ω0 = 95 above ω̃1, against the modelling assumption of (2.2): the members are still valid plants,
+and the :class:`~smithpred.errors.ModellingAssumptionWarning` this raises is expected and not
+shown when members are built here.
+
+:func:`arm_response` evaluates ``P(s) = K/s · R0(s) · e^(−Td s)`` of (2.2) for all members at once
+(the closed form of each second-order section), which the sweeps use instead of building one
+DelayLTI per member.
+"""
+
+from __future__ import annotations
+
+import itertools
+import warnings
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..errors import InvalidParameterError, InvalidSystemError, ModellingAssumptionWarning
+from ..plant import FlexibleArm
+
+__all__ = ["PlantFamily", "arm_response", "corners", "monte_carlo", "one_at_a_time"]
+
+
+@dataclass(frozen=True, eq=False)
+class PlantFamily:
+    """Members of a parametric family of flexible arms.
+
+    Attributes
+    ----------
+    nominal : FlexibleArm
+    names : tuple of str
+        Parameter names (columns of ``values``), as in :meth:`FlexibleArm.parameters`.
+    values : numpy.ndarray
+        ``(members, parameters)`` table.
+    labels : tuple of str
+        One label per member (e.g. ``"K +20%"``).
+    """
+
+    nominal: FlexibleArm
+    names: tuple[str, ...]
+    values: np.ndarray
+    labels: tuple[str, ...]
+
+    def __len__(self) -> int:
+        return self.values.shape[0]
+
+    def member(self, i: int) -> FlexibleArm:
+        """Member ``i`` as a FlexibleArm (the expected modelling-assumption warning silenced)."""
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", ModellingAssumptionWarning)
+            return self.nominal.with_parameters(**dict(zip(self.names, map(float, self.values[i]),
+                                                           strict=True)))
+
+    def plants(self) -> list[FlexibleArm]:
+        """All members as FlexibleArms."""
+        return [self.member(i) for i in range(len(self))]
+
+
+def _nominal(nominal: Any) -> tuple[FlexibleArm, tuple[str, ...], np.ndarray]:
+    if not isinstance(nominal, FlexibleArm):
+        raise InvalidSystemError(
+            f"a parameter family needs a FlexibleArm nominal plant; got {type(nominal).__name__}"
+        )
+    params = nominal.parameters()
+    return nominal, tuple(params), np.array(list(params.values()), dtype=float)
+
+
+def _rel(rel: Any) -> float:
+    try:
+        r = float(rel)
+    except (TypeError, ValueError) as exc:
+        raise InvalidParameterError("rel", rel, "must be a number in (0, 1)") from exc
+    if not 0 < r < 1:
+        raise InvalidParameterError("rel", rel, "the relative variation must be in (0, 1)")
+    return r
+
+
+def _family(nominal: FlexibleArm, names, values: np.ndarray, labels) -> PlantFamily:
+    values = np.array(values, dtype=float)
+    for j, name in enumerate(names):
+        col = values[:, j]
+        if name.startswith("zeta"):
+            bad = ~((col > 0) & (col < 1))
+            allowed = "dampings must stay in (0, 1): reduce rel"
+        elif name == "Td":
+            bad = ~(col >= 0)
+            allowed = "the delay must stay >= 0"
+        else:
+            bad = ~(col > 0)
+            allowed = "gains and frequencies must stay > 0"
+        if np.any(bad):
+            raise InvalidParameterError(name, float(col[np.argmax(bad)]), allowed)
+    values.setflags(write=False)
+    return PlantFamily(nominal, tuple(names), values, tuple(labels))
+
+
+def one_at_a_time(nominal: Any, rel: float = 0.2) -> PlantFamily:
+    """Each parameter alone at ``(1 ± rel)`` times nominal (thesis 3.3, Fig. 3.10).
+
+    Examples
+    --------
+    >>> import smithpred as sp
+    >>> fam = sp.one_at_a_time(sp.FlexibleArm.thesis())
+    >>> len(fam), fam.labels[:2]
+    (16, ('K -20%', 'K +20%'))
+    """
+    arm, names, base = _nominal(nominal)
+    r = _rel(rel)
+    rows, labels = [], []
+    for j, name in enumerate(names):
+        for sign in (-1.0, 1.0):
+            row = base.copy()
+            row[j] *= 1.0 + sign * r
+            rows.append(row)
+            labels.append(f"{name} {'+' if sign > 0 else '-'}{100 * r:g}%")
+    return _family(arm, names, rows, labels)
+
+
+def corners(nominal: Any, rel: float = 0.2) -> PlantFamily:
+    """All ``2^p`` corners of the box ``nominal·(1 ± rel)`` (combined perturbations)."""
+    arm, names, base = _nominal(nominal)
+    r = _rel(rel)
+    signs = np.array(list(itertools.product((-1.0, 1.0), repeat=len(names))))
+    labels = ["".join("+" if s > 0 else "-" for s in row) for row in signs]
+    return _family(arm, names, base * (1.0 + r * signs), labels)
+
+
+def monte_carlo(nominal: Any, rel: float = 0.2, n: int = 1000, seed: int = 0) -> PlantFamily:
+    """``n`` samples uniform in the box ``nominal·(1 ± rel)`` (numpy ``default_rng(seed)``)."""
+    arm, names, base = _nominal(nominal)
+    r = _rel(rel)
+    if not isinstance(n, (int, np.integer)) or isinstance(n, bool) or n < 1:
+        raise InvalidParameterError("n", n, "must be an integer >= 1")
+    rng = np.random.default_rng(seed)
+    values = base * (1.0 + r * rng.uniform(-1.0, 1.0, size=(int(n), len(names))))
+    return _family(arm, names, values, [f"sample {i}" for i in range(int(n))])
+
+
+def arm_response(names: tuple[str, ...], values: np.ndarray, s: np.ndarray,
+                 pairwise: bool = False) -> np.ndarray:
+    """``P(s) = K/s · R0(s) · e^(−Td s)`` of (2.2) for every row of ``values``: ``(m, len(s))``.
+
+    ``R0 = ω0²/(s² + 2ζ0ω0 s + ω0²) · Π_k (s²/ω̃k² + 2ζ̃k s/ω̃k + 1)/(s²/ωk² + 2ζk s/ωk + 1)``.
+    With ``pairwise``, row ``i`` is evaluated at ``s[i]`` only: shape ``(m,)``.
+    """
+    if pairwise:
+        col = {name: values[:, j] for j, name in enumerate(names)}
+        s = np.asarray(s, dtype=complex)
+    else:
+        col = {name: values[:, j][:, None] for j, name in enumerate(names)}
+        s = np.asarray(s, dtype=complex)[None, :]
+    s2 = s * s
+    w0, z0 = col["omega0"], col["zeta0"]
+    num = (col["K"] * w0 * w0) * np.exp(-col["Td"] * s)
+    den = s * (s2 + (2 * z0 * w0) * s + w0 * w0)
+    k = 1
+    while f"omega{k}" in col:
+        wt, zt, w, z = (col[f"omega_tilde{k}"], col[f"zeta_tilde{k}"], col[f"omega{k}"],
+                        col[f"zeta{k}"])
+        num = num * ((s2 + (2 * zt * wt) * s + wt * wt) * (w * w / (wt * wt)))
+        den = den * (s2 + (2 * z * w) * s + w * w)
+        k += 1
+    return num / den
