@@ -26,6 +26,17 @@ from .lti import (
     vstack,
 )
 from .plant import FlexibleArm
+from .simulate import (
+    StepInfo,
+    TimeResponse,
+    iae,
+    impulse_response,
+    ise,
+    itae,
+    simulate,
+    step_info,
+    step_response,
+)
 
 try:
     __version__ = version("smithpred")
@@ -36,6 +47,8 @@ __all__ = [
     "DelayLTI",
     "FlexibleArm",
     "SmithPredictor",
+    "StepInfo",
+    "TimeResponse",
     "__version__",
     "append",
     "as_delay_lti",
@@ -47,12 +60,19 @@ __all__ = [
     "from_control",
     "gain",
     "hstack",
+    "iae",
+    "impulse_response",
     "invert",
+    "ise",
+    "itae",
     "parallel",
     "position_loop",
     "reference_filter",
     "series",
+    "simulate",
     "ss",
+    "step_info",
+    "step_response",
     "tf",
     "velocity_loop",
     "vstack",

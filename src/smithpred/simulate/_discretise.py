@@ -1,0 +1,193 @@
+"""Per-system matrices of the exact-delay simulator: step choice, exponential integrator, Hermite.
+
+Over one internal step ``[t_k, t_k + h]`` (local variable ``s = θ/h`` in ``[0, 1]``) every input of
+the rational part — the external inputs ``u`` and the delayed signals ``w`` — is a polynomial, and
+the state is propagated exactly for that polynomial (an exponential integrator; the integrals of
+``e^{A(h-θ)} B θ^p`` come from one block matrix exponential, Van Loan 1978).
+
+A delayed signal over a step is the Hermite interpolant of degree ``2m+1`` of ``z`` over an
+earlier step, built from exact one-sided derivatives ``z^{(r)}(t_j^+)``, ``z^{(r)}(t_{j+1}^-)``,
+``r = 0..m``, which the state gives in closed form:
+
+.. math::
+
+    x^{(r)} = A x^{(r-1)} + B v^{(r-1)},\\qquad z^{(r)} = C_2 x^{(r)} + [D_{21}\\;D_{22}]\\,v^{(r)}.
+
+Every derivative is stored scaled, ``h^r z^{(r)}``. Discontinuities that travel along the delays
+(at ``0, τ_i, τ_i + τ_j, ...``) sit on step boundaries when every delay is a multiple of ``h``
+(the step is chosen so whenever possible) and are then never interpolated across.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from math import comb, factorial
+
+import numpy as np
+from scipy.linalg import expm
+
+from ..lti import DelayLTI
+
+__all__ = ["Discretisation", "choose_step", "discretise", "HERMITE_ORDER"]
+
+#: Number of exact derivatives ``m`` kept at each end of a step (interpolant degree ``2m + 1``).
+HERMITE_ORDER = 3
+
+
+def _hermite_to_monomial(m: int) -> np.ndarray:
+    """``T`` with ``c = T d``: monomial coefficients (in ``s``) from end data ``d = [a; b]``.
+
+    ``a_r = p^{(r)}(0)`` and ``b_r = p^{(r)}(1)``, ``r = 0..m``, for ``p`` of degree ``2m+1``.
+    """
+    q1 = 2 * m + 2
+    M = np.zeros((q1, q1))
+    for r in range(m + 1):
+        M[r, r] = factorial(r)
+        for p in range(r, q1):
+            M[m + 1 + r, p] = factorial(p) / factorial(p - r)
+    return np.linalg.inv(M)
+
+
+def _derivatives_at(m: int, a: float) -> np.ndarray:
+    """``R`` with ``R c = [p(a), p'(a), ..., p^{(m)}(a)]`` for monomial coefficients ``c``."""
+    q1 = 2 * m + 2
+    R = np.zeros((m + 1, q1))
+    for r in range(m + 1):
+        for p in range(r, q1):
+            R[r, p] = factorial(p) / factorial(p - r) * a ** (p - r)
+    return R
+
+
+def _shift(m: int, a: float) -> np.ndarray:
+    """``S`` with ``S c`` the coefficients of ``p(a + s)`` in powers of ``s``."""
+    q1 = 2 * m + 2
+    S = np.zeros((q1, q1))
+    for p in range(q1):
+        for l in range(p + 1):
+            S[l, p] = comb(p, l) * a ** (p - l)
+    return S
+
+
+def _gamma(A: np.ndarray, B: np.ndarray, length: float, h: float, q1: int) -> np.ndarray:
+    """``G[p] = ∫_0^L e^{A(L-σ)} B (σ/h)^p dσ`` for ``p = 0..q1-1``; shape ``(q1, n, nb)``.
+
+    One matrix exponential of the block matrix ``[[A L, B L, 0], [0, 0, I], ...]`` (Van Loan).
+    """
+    n, nb = B.shape
+    out = np.zeros((q1, n, nb))
+    if length <= 0 or n == 0 or nb == 0:
+        return out
+    size = n + q1 * nb
+    M = np.zeros((size, size))
+    M[:n, :n] = A * length
+    M[:n, n:n + nb] = B * length
+    for p in range(q1 - 1):
+        r0 = n + p * nb
+        M[r0:r0 + nb, r0 + nb:r0 + 2 * nb] = np.eye(nb)
+    E = expm(M)
+    for p in range(q1):
+        block = E[:n, n + p * nb:n + (p + 1) * nb]
+        out[p] = block * factorial(p) * (length / h) ** p
+    return out
+
+
+def choose_step(sys: DelayLTI, tol: float, m: int = HERMITE_ORDER) -> float:
+    """Largest internal step meeting ``tol`` for the delayed signals (before grid alignment).
+
+    Between the discontinuities that the grid resolves, a delayed signal ``z`` is a sum of the
+    modes ``e^{λ_i t}`` of ``A`` times polynomials. A mode of modulus ``ω = |λ_i|`` enters ``z``
+    with an amplitude of about ``|G_z(jω)|/ω`` per unit step of the inputs ``[u; w]``
+    (``G_z(s) = C_2 (sI - A)^{-1} [B_1 B_2]``, which needs no eigenvectors, so defective or
+    clustered modes are fine), and the Hermite interpolant of degree ``2m+1`` misses a fraction
+    ``(ωh)^{2m+2}/((2m+2)! 2^{2m+2})`` of it. The step is the largest ``h`` keeping every
+    product below ``tol``, and never more than the smallest delay. Polynomial content (modes at
+    0) is interpolated exactly and sets no bound.
+    """
+    tau_min = float(np.min(sys.tau))
+    if sys.nstates == 0:
+        return tau_min
+    lam = np.abs(np.linalg.eigvals(sys.A))
+    omega = np.unique(lam[lam > 1e-9 * max(1.0, float(np.max(lam)))])
+    if omega.size == 0:
+        return tau_min
+    B = np.hstack([sys.B1, sys.B2])
+    jw = 1j * omega[:, None, None] * np.eye(sys.nstates) - sys.A
+    g = sys.C2 @ np.linalg.solve(jw, np.broadcast_to(B, (omega.size,) + B.shape))
+    amplitude = np.max(np.abs(g), axis=(1, 2)) / omega
+    q = 2 * m + 2
+    with np.errstate(divide="ignore"):
+        bound = (tol * factorial(q) * 2.0**q / amplitude) ** (1.0 / q) / omega
+    return float(min(np.min(bound), tau_min))
+
+
+@dataclass(frozen=True)
+class Discretisation:
+    """Matrices of one simulation run (see the module docstring); built by :func:`discretise`.
+
+    Shapes use ``n`` states, ``nu`` inputs, ``ny`` outputs, ``nw`` delays, ``q1 = 2m+2`` Hermite
+    data per step and ``m1 = m+1`` derivatives.
+    """
+
+    h: float
+    m: int
+    lags: np.ndarray          # (nw,) int: τ_i = lags_i h + δ_i
+    fractional: np.ndarray    # (nw,) bool: δ_i > 0
+    Phi: np.ndarray           # (n, n) e^{Ah}
+    GuL: np.ndarray           # (n, nu) weight of u(t_k+) (linear input over the step)
+    GuR: np.ndarray           # (n, nu) weight of u(t_{k+1}-)
+    GwB: np.ndarray           # (nw, n, q1) weight of the data of step k - lags_i
+    GwA: np.ndarray           # (nw, n, q1) weight of the data of step k - lags_i - 1 (fractional)
+    EA: np.ndarray            # (nw, m1, q1) derivatives at offset h - δ_i of a stored step
+    P: np.ndarray             # (m1, nw, n) C2 (hA)^r
+    Q: np.ndarray             # (m1, m1, nw, nu + nw) weights of the scaled input derivatives
+    C1: np.ndarray
+    D11: np.ndarray
+    D12: np.ndarray
+
+
+def discretise(sys: DelayLTI, h: float, m: int = HERMITE_ORDER) -> Discretisation:
+    """Precompute every matrix of the stepping recursion for step ``h``."""
+    n, nu, nw = sys.nstates, sys.ninputs, sys.ndelays
+    q1, m1 = 2 * m + 2, m + 1
+    T = _hermite_to_monomial(m)
+    ratio = sys.tau / h
+    lags = np.floor(ratio + 1e-9).astype(np.int64)
+    delta = np.where(np.abs(ratio - np.rint(ratio)) <= 1e-9, 0.0, (ratio - lags) * h)
+    lags = np.where(delta == 0.0, np.rint(ratio), lags).astype(np.int64)
+    fractional = delta > 0
+    A = sys.A
+    Phi = expm(A * h) if n else np.zeros((0, 0))
+    Gu = _gamma(A, sys.B1, h, h, 2)
+    GuL, GuR = Gu[0] - Gu[1], Gu[1]
+    GwB = np.zeros((nw, n, q1))
+    GwA = np.zeros((nw, n, q1))
+    EA = np.zeros((nw, m1, q1))
+    for i in range(nw):
+        b = sys.B2[:, i:i + 1]
+        if not fractional[i]:
+            GwB[i] = np.einsum("pn,pq->nq", _gamma(A, b, h, h, q1)[:, :, 0], T)
+            continue
+        d = float(delta[i])
+        a = (h - d) / h
+        GwB[i] = np.einsum("pn,pq->nq", _gamma(A, b, h - d, h, q1)[:, :, 0], T)
+        Gd = _gamma(A, b, d, h, q1)[:, :, 0]  # (q1, n): powers of θ/h on [0, δ]
+        GwA[i] = expm(A * (h - d)) @ Gd.T @ _shift(m, a) @ T
+        EA[i] = _derivatives_at(m, a) @ T
+    hA = A * h
+    B = np.hstack([sys.B1, sys.B2])
+    D2 = np.hstack([sys.D21, sys.D22])
+    P = np.zeros((m1, nw, n))
+    Q = np.zeros((m1, m1, nw, nu + nw))
+    powers = [sys.C2.copy()]
+    for _ in range(m):
+        powers.append(powers[-1] @ hA)
+    for r in range(m1):
+        P[r] = powers[r]
+        Q[r, r] = D2
+        for l in range(r):
+            Q[r, l] = powers[r - 1 - l] @ (B * h)
+    return Discretisation(
+        h=h, m=m, lags=lags, fractional=fractional, Phi=Phi, GuL=GuL, GuR=GuR, GwB=GwB,
+        GwA=GwA, EA=EA, P=P, Q=Q, C1=np.array(sys.C1), D11=np.array(sys.D11),
+        D12=np.array(sys.D12),
+    )
