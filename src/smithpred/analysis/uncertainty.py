@@ -95,8 +95,9 @@ class RobustStability:
         Frequency grid of the test (3.6), rad/s.
     bound : numpy.ndarray
         ``1/|T0(jω)|`` on the grid (blue line of Fig. 3.10).
-    delta : numpy.ndarray
-        ``|Δm(jω)|`` per member, ``(members, len(omega))`` (red lines of Fig. 3.10).
+    delta : numpy.ndarray or None
+        ``|Δm(jω)|`` per member, ``(members, len(omega))`` (red lines of Fig. 3.10); None when
+        not kept.
     peak : numpy.ndarray
         ``max_ω |Δm(jω) T0(jω)|`` per member; (3.6) holds on the grid iff ``peak < 1``.
     small_gain : numpy.ndarray
@@ -108,7 +109,7 @@ class RobustStability:
     labels: tuple[str, ...]
     omega: np.ndarray
     bound: np.ndarray
-    delta: np.ndarray
+    delta: np.ndarray | None
     peak: np.ndarray
     small_gain: np.ndarray
     stable: np.ndarray
@@ -146,7 +147,8 @@ def _as_family(nominal: FlexibleArm, family: Any) -> PlantFamily:
 
 
 def robust_stability(controller: Any, nominal: Any, family: Any, omega: Any = None,
-                     executor: Any = None, chunks: int | None = None) -> RobustStability:
+                     executor: Any = None, chunks: int | None = None,
+                     curves: bool = True) -> RobustStability:
     """Robust-stability test (3.6) and exact stability for every member of a plant family.
 
     Parameters
@@ -164,6 +166,9 @@ def robust_stability(controller: Any, nominal: Any, family: Any, omega: Any = No
         Runs the member chunks.
     chunks : int, optional
         Number of chunks.
+    curves : bool
+        Keep every member's ``|Δm(jω)|`` (``RobustStability.delta``); large Monte Carlo runs
+        may drop them (``delta`` is then None), which also saves moving them between processes.
 
     Returns
     -------
@@ -182,23 +187,24 @@ def robust_stability(controller: Any, nominal: Any, family: Any, omega: Any = No
     path = loop_path(loop_gain(nominal, controller), k_max=4.0 * max(ratio, 1.0),
                      extra_delay=shift)
     c_path = cfb.evaluate(path.s)
-    tasks = [(fam.names, fam.values[sl], nominal, cfb, path, c_path, w, P0, T0)
+    tasks = [(fam.names, fam.values[sl], nominal, cfb, path, c_path, w, P0, T0, bool(curves))
              for sl in chunk_slices(len(fam), executor, chunks)]
     parts = run_chunks(_members, tasks, executor)
-    delta = np.concatenate([p[0] for p in parts])
+    delta = np.concatenate([p[0] for p in parts]) if curves else None
     peak = np.concatenate([p[1] for p in parts])
     stable = np.concatenate([p[2] for p in parts])
     bound = 1.0 / np.abs(T0)
     for arr in (w, bound, delta, peak, stable):
-        arr.setflags(write=False)
+        if arr is not None:
+            arr.setflags(write=False)
     small = peak < 1.0
     small.setflags(write=False)
     return RobustStability(fam.labels, w, bound, delta, peak, small, stable)
 
 
-def _members(task: tuple) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _members(task: tuple) -> tuple[np.ndarray | None, np.ndarray, np.ndarray]:
     """(3.6) and exact verdicts for a chunk of members (module level: runs in workers)."""
-    names, values, nominal, cfb, path, c_path, w, P0, T0 = task
+    names, values, nominal, cfb, path, c_path, w, P0, T0, keep = task
     delta = arm_response(names, values, 1j * w) / P0[None, :] - 1.0
     peak = np.max(np.abs(delta * T0[None, :]), axis=1)
     curves = arm_response(names, values, path.s) * c_path[None, :]
@@ -213,7 +219,7 @@ def _members(task: tuple) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     for i in np.flatnonzero(~_resolved(curves, path)):
         plant = PlantFamily(nominal, names, values, ("",) * len(values)).member(int(i))
         stable[i] = stability_report(feedback(series(cfb, plant.transfer_function()))).stable
-    return np.abs(delta), peak, stable
+    return (np.abs(delta) if keep else None), peak, stable
 
 
 def _resolved(curves: np.ndarray, path: LoopPath) -> np.ndarray:
