@@ -28,11 +28,12 @@ from typing import Any
 
 import numpy as np
 
-from .. import analysis, design, simulate
+from .. import analysis, design
 from ..design import position
 from ..design.benchmark import thesis_benchmark
 from ..design.implementation import TABLE_2_1_PARAMETERS
 from ..plant import FlexibleArm
+from ..simulate import simulate, step_info, step_response
 from .settings import Settings
 
 __all__ = [
@@ -150,17 +151,17 @@ class ThesisContext:
     # ------------------------------------------------------------------ simulation
     def step(self, sys: Any, t: np.ndarray, input: str | int = 0) -> Any:
         """Unit step response (simulate.step_response with the settings' tolerance)."""
-        return simulate.step_response(sys, t, input=input, tol=self.settings.sim_tol)
+        return step_response(sys, t, input=input, tol=self.settings.sim_tol)
 
     def forced(self, sys: Any, t: np.ndarray, u: np.ndarray) -> Any:
         """Forced response from rest (simulate.simulate with the settings' tolerance)."""
-        return simulate.simulate(sys, t, u, tol=self.settings.sim_tol)
+        return simulate(sys, t, u, tol=self.settings.sim_tol)
 
     @staticmethod
     def unit_step_info(t: np.ndarray, y: np.ndarray) -> Any:
         """2 % step metrics of a unit-step response whose exact final value is 1 (every loop
         here has integral action), rather than the last sample."""
-        return simulate.step_info(t, y, settling_band=0.02, steady_state=1.0)
+        return step_info(t, y, settling_band=0.02, steady_state=1.0)
 
     # ------------------------------------------------------------------ loops
     @cached_property

@@ -32,7 +32,6 @@ def build(ctx: ThesisContext) -> Item:
     """Exact-controller responses (shared with Fig. 3.2) vs Padé(2)-controller responses."""
     t = ctx.setpoint_time
     fig, axes = new_figure(2, 2, width=10.0, height=6.0)
-    fig.get_layout_engine().set(h_pad=0.02)
     columns: dict[str, np.ndarray] = {"t": t}
     results: dict[str, dict[str, float]] = {}
     for ax, ax_diff, i in zip(axes[0], axes[1], DESIGNS, strict=True):

@@ -3,16 +3,16 @@ K ∈ [1, 60], Td ∈ [0, 0.55] s, with the stability boundary from exact verdic
 
 Thesis (Section 3.3): the map shows the stability boundary (VM = 0); moving from the nominal
 point along K/K̂ and along Td − T̂d until instability gives the gain and delay margins; at
-K/K̂ = 0.7, Td − T̂d = −0.08 the VM is 0.794. VM is meaningless where the loop is unstable, so the
-map shows VM only where the exact verdict (analysis.vector_margin_map) is "stable". The point
-value and the gain/delay-margin lines are computed exactly (not read off the grid).
+K/K̂ = 0.7, Td − T̂d = −0.08 the VM is 0.794. VM is meaningless where the loop is unstable, so
+the map colours VM only where the exact verdict of analysis.vector_margin_map is "stable". The
+point value and the gain/delay-margin lines are computed exactly (not read off the grid).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .. import analysis
+from ..analysis.vmmap import vector_margin_map
 from .compare import claim_row, fmt, number_row
 from .context import K_HAT, TD_HAT, ThesisContext
 from .plotting import new_figure, style_axes
@@ -51,16 +51,16 @@ def build(ctx: ThesisContext) -> Item:
     K = np.linspace(*K_RANGE, n_k)
     Td = np.linspace(*TD_RANGE, n_td)
     ctrl = ctx.controllers["2.3.3"]
-    vm, stable = _grid(analysis.vector_margin_map(ctrl, ctx.arm, K=K, Td=Td))
+    vm, stable = _grid(vector_margin_map(ctrl, ctx.arm, K=K, Td=Td))
     # exact point of the thesis and exact scans through the nominal point
     kp, tp = POINT[0] * K_HAT, TD_HAT + POINT[1]
-    point = analysis.vector_margin_map(ctrl, ctx.arm, K=np.array([kp]), Td=np.array([tp]))
+    point = vector_margin_map(ctrl, ctx.arm, K=np.array([kp]), Td=np.array([tp]))
     vm_point = float(np.asarray(point.vm).ravel()[0])
     stable_point = bool(np.asarray(point.stable).ravel()[0])
     k_line = K_HAT * np.linspace(1.0, 4.0, LINE_POINTS)
     td_line = TD_HAT + np.linspace(0.0, 0.35, LINE_POINTS)
-    on_k = analysis.vector_margin_map(ctrl, ctx.arm, K=k_line, Td=np.array([TD_HAT]))
-    on_td = analysis.vector_margin_map(ctrl, ctx.arm, K=np.array([K_HAT]), Td=td_line)
+    on_k = vector_margin_map(ctrl, ctx.arm, K=k_line, Td=np.array([TD_HAT]))
+    on_td = vector_margin_map(ctrl, ctx.arm, K=np.array([K_HAT]), Td=td_line)
     k_stable = np.asarray(on_k.stable, dtype=bool).ravel()
     td_stable = np.asarray(on_td.stable, dtype=bool).ravel()
     k_lo, k_hi = _bracket(k_line / K_HAT, k_stable, 1.0)

@@ -18,7 +18,7 @@ ID = "fig-load-sine"
 KIND = "figure"
 TITLE = "Beyond the thesis: rejection of a sinusoidal load torque sin(1.5t) (time domain)"
 
-HORIZON = 40.0
+HORIZON = 30.0
 OMEGA = 1.5
 REJECTING = ("2.3.3", "2.3.4")
 FRACTION = 0.01

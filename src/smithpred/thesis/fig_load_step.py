@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import simulate
+from ..simulate import iae
 from .compare import claim_row, fmt
 from .context import CONTROLLER_IDS, LABELS, ThesisContext
 from .plotting import COLORS, new_figure, style_axes
@@ -36,7 +36,7 @@ def build(ctx: ThesisContext) -> Item:
         ax.plot(t, y, color=COLORS[i], label=LABELS[i])
         results[i] = {"peak_abs_y": float(np.max(np.abs(y))),
                       "final_abs_y": float(np.max(np.abs(y[last]))),
-                      "iae": float(simulate.iae(t, y))}
+                      "iae": float(iae(t, y))}
     style_axes(ax, "time (s)", "velocity y (rad/s)")
     ok = {i: r["final_abs_y"] <= FINAL_FRACTION * r["peak_abs_y"] for i, r in results.items()}
     row = claim_row(

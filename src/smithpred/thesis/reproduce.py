@@ -114,10 +114,11 @@ def reproduce(out_dir: str | Path = "report", *, quick: bool = False,
     if Path(out_dir).exists() and not Path(out_dir).is_dir():
         raise InvalidParameterError("out_dir", str(out_dir), "must be a folder (or not exist yet)")
     start = time.perf_counter()
-    ctx = ThesisContext(Settings(quick=quick))
     futures: dict[str, Future] = {}
     if workers:
         with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+            ctx = ThesisContext(Settings(quick=quick))
+
             def submit(item: Item) -> None:
                 if item.figure is not None:
                     futures[item.id] = pool.submit(render_figure, item.figure)
@@ -125,7 +126,7 @@ def reproduce(out_dir: str | Path = "report", *, quick: bool = False,
             items = build_items(ctx, progress, submit)
             rendered = {k: f.result() for k, f in futures.items()}
     else:
-        items = build_items(ctx, progress)
+        items = build_items(ThesisContext(Settings(quick=quick)), progress)
         rendered = {}
     t_write = time.perf_counter()
     files = write_report(items, Path(out_dir), quick=quick, rendered=rendered)

@@ -46,8 +46,9 @@ class Settings:
 
     @property
     def sim_tol(self) -> float:
-        """``tol`` of :func:`smithpred.simulate.simulate` (relative delay-interpolation error)."""
-        return 1e-9
+        """``tol`` of :func:`smithpred.simulate.simulate` (relative delay-interpolation error;
+        it sets the internal step)."""
+        return 1e-7 if self.quick else 1e-9
 
     @property
     def vm_map_shape(self) -> tuple[int, int]:
