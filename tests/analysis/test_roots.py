@@ -61,19 +61,19 @@ def test_flexible_nominal_loop_tends_to_the_designed_poles(design_232, arm):
     # with the flexible arm and R̂ε^(-1): as ε -> 0 the roots tend to the designed poles (-1.75
     # double, -0.75; the double pole splits like sqrt(ε)), and the plant's resonances
     # -ζω ± jω sqrt(1 - ζ²) (ω0 = 95, ζ0 = 0.15; ω1 = 125, ζ1 = 0.06) are roots as well
-    # (cancelled by R̂0^(-1) in r -> y, visible in d -> y)
+    # (cancelled by R̂0^(-1) in r -> y, visible in d -> y). Below ε ~ 1e-5 the loop's gains
+    # ~1/ε² make its transfer matrix too ill-conditioned to tell poles from hidden modes.
     designed = np.array([-0.75, -1.75, -1.75])
     errors = []
-    for eps in (1e-3, 1e-4, 1e-5):
+    for eps in (1e-3, 1e-4):
         loop = sp.velocity_loop(arm, sp.SmithPredictor(design_232, 20.0, modes_hat=arm, eps=eps))
         roots = sp.rightmost_roots(loop, n=7)
         slow = np.sort(roots.real[:3])[::-1]
         errors.append(np.max(np.abs(slow - np.sort(designed)[::-1])))
         resonances = [-w * z + 1j * w * np.sqrt(1 - z * z) for w, z in ((95, 0.15), (125, 0.06))]
         _match([*resonances, *np.conj(resonances)], roots[3:], 1e-6)
-    assert errors[0] > errors[1] > errors[2]
-    assert errors[0] / errors[2] == pytest.approx(10.0, rel=0.3)   # sqrt(1e-3/1e-5) = 10
-    assert errors[2] < 0.03
+    assert errors[0] / errors[1] == pytest.approx(np.sqrt(10.0), rel=0.2)   # ~ sqrt(1e-3/1e-4)
+    assert errors[1] < 0.07
 
 
 @pytest.mark.parametrize(("K", "Td"), [(30.0, 0.3), (12.0, 0.1)])

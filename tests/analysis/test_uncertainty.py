@@ -118,3 +118,25 @@ def test_sequence_of_arms_and_bad_input(arm, cv_233):
         sp.corners(sp.tf([1.0], [1.0, 0.0]))
     with pytest.raises(sp.errors.InvalidParameterError):
         sp.corners(arm.with_parameters(zeta_tilde1=0.9), rel=0.2)   # 0.9·1.2 leaves (0, 1)
+
+
+def test_per_parameter_variations(arm):
+    # rel as a mapping: only the named parameters vary (missing names and 0 held at nominal)
+    rel = {"K": 0.5, "Td": 0.1, "zeta0": 0.0}
+    nominal = np.array(list(arm.parameters().values()))
+    one = sp.one_at_a_time(arm, rel)
+    assert one.labels == ("K -50%", "K +50%", "Td -10%", "Td +10%")
+    corner = sp.corners(arm, rel)
+    assert len(corner) == 4 and corner.labels == ("--", "-+", "+-", "++")
+    np.testing.assert_allclose(corner.values[:, 2:], np.broadcast_to(nominal[2:], (4, 6)))
+    np.testing.assert_allclose(corner.values[3, :2], [30.0, 0.22])
+    mc = sp.monte_carlo(arm, rel, n=50, seed=0)
+    ratio = mc.values / nominal - 1
+    assert np.all(np.abs(ratio[:, 0]) <= 0.5) and np.all(np.abs(ratio[:, 1]) <= 0.1)
+    np.testing.assert_array_equal(ratio[:, 2:], 0.0)
+    with pytest.raises(sp.errors.InvalidParameterError):
+        sp.corners(arm, {"Kp": 0.1})
+    with pytest.raises(sp.errors.InvalidParameterError):
+        sp.corners(arm, {"K": 0.0})
+    with pytest.raises(sp.errors.InvalidParameterError):
+        sp.corners(arm, {"K": 1.0})

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import itertools
 import warnings
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -73,13 +74,28 @@ def _nominal(nominal: Any) -> tuple[FlexibleArm, tuple[str, ...], np.ndarray]:
     return nominal, tuple(params), np.array(list(params.values()), dtype=float)
 
 
-def _rel(rel: Any) -> float:
+def _rels(rel: Any, names: tuple[str, ...]) -> np.ndarray:
+    """Relative variation per parameter: one number for all, or a mapping by name (missing
+    names and 0 hold the parameter at its nominal value)."""
+    if isinstance(rel, Mapping):
+        unknown = sorted(set(rel) - set(names))
+        if unknown:
+            raise InvalidParameterError("rel", unknown[0], f"known parameters are {names}")
+        out = np.array([_number(f"rel[{n!r}]", rel.get(n, 0.0), 0.0) for n in names])
+        if not np.any(out > 0):
+            raise InvalidParameterError("rel", dict(rel), "at least one variation must be > 0")
+        return out
+    return np.full(len(names), _number("rel", rel, None))
+
+
+def _number(name: str, value: Any, zero: float | None) -> float:
     try:
-        r = float(rel)
+        r = float(value)
     except (TypeError, ValueError) as exc:
-        raise InvalidParameterError("rel", rel, "must be a number in (0, 1)") from exc
-    if not 0 < r < 1:
-        raise InvalidParameterError("rel", rel, "the relative variation must be in (0, 1)")
+        raise InvalidParameterError(name, value, "must be a number in [0, 1)") from exc
+    if not ((r > 0 if zero is None else r >= 0) and r < 1):
+        lo = "(0" if zero is None else "[0"
+        raise InvalidParameterError(name, value, f"the relative variation must be in {lo}, 1)")
     return r
 
 
@@ -102,8 +118,11 @@ def _family(nominal: FlexibleArm, names, values: np.ndarray, labels) -> PlantFam
     return PlantFamily(nominal, tuple(names), values, tuple(labels))
 
 
-def one_at_a_time(nominal: Any, rel: float = 0.2) -> PlantFamily:
-    """Each parameter alone at ``(1 ± rel)`` times nominal (thesis 3.3, Fig. 3.10).
+def one_at_a_time(nominal: Any, rel: float | Mapping[str, float] = 0.2) -> PlantFamily:
+    """Each varied parameter alone at ``(1 ± rel)`` times nominal (thesis 3.3, Fig. 3.10).
+
+    ``rel`` is one number for every parameter or a mapping ``{name: rel}`` (names of
+    :meth:`FlexibleArm.parameters`; missing names and 0 are not varied).
 
     Examples
     --------
@@ -111,32 +130,40 @@ def one_at_a_time(nominal: Any, rel: float = 0.2) -> PlantFamily:
     >>> fam = sp.one_at_a_time(sp.FlexibleArm.thesis())
     >>> len(fam), fam.labels[:2]
     (16, ('K -20%', 'K +20%'))
+    >>> len(sp.one_at_a_time(sp.FlexibleArm.thesis(), {"K": 0.5, "Td": 0.1}))
+    4
     """
     arm, names, base = _nominal(nominal)
-    r = _rel(rel)
+    r = _rels(rel, names)
     rows, labels = [], []
     for j, name in enumerate(names):
+        if r[j] == 0:
+            continue
         for sign in (-1.0, 1.0):
             row = base.copy()
-            row[j] *= 1.0 + sign * r
+            row[j] *= 1.0 + sign * r[j]
             rows.append(row)
-            labels.append(f"{name} {'+' if sign > 0 else '-'}{100 * r:g}%")
+            labels.append(f"{name} {'+' if sign > 0 else '-'}{100 * r[j]:g}%")
     return _family(arm, names, rows, labels)
 
 
-def corners(nominal: Any, rel: float = 0.2) -> PlantFamily:
-    """All ``2^p`` corners of the box ``nominal·(1 ± rel)`` (combined perturbations)."""
+def corners(nominal: Any, rel: float | Mapping[str, float] = 0.2) -> PlantFamily:
+    """All corners of the box ``nominal·(1 ± rel)`` over the varied parameters (``2^8`` for the
+    thesis arm with one ``rel``); labels give the signs of the varied parameters in order."""
     arm, names, base = _nominal(nominal)
-    r = _rel(rel)
-    signs = np.array(list(itertools.product((-1.0, 1.0), repeat=len(names))))
-    labels = ["".join("+" if s > 0 else "-" for s in row) for row in signs]
+    r = _rels(rel, names)
+    varied = np.flatnonzero(r > 0)
+    signs = np.zeros((2 ** varied.size, len(names)))
+    signs[:, varied] = np.array(list(itertools.product((-1.0, 1.0), repeat=varied.size)))
+    labels = ["".join("+" if s > 0 else "-" for s in row[varied]) for row in signs]
     return _family(arm, names, base * (1.0 + r * signs), labels)
 
 
-def monte_carlo(nominal: Any, rel: float = 0.2, n: int = 1000, seed: int = 0) -> PlantFamily:
+def monte_carlo(nominal: Any, rel: float | Mapping[str, float] = 0.2, n: int = 1000,
+                seed: int = 0) -> PlantFamily:
     """``n`` samples uniform in the box ``nominal·(1 ± rel)`` (numpy ``default_rng(seed)``)."""
     arm, names, base = _nominal(nominal)
-    r = _rel(rel)
+    r = _rels(rel, names)
     if not isinstance(n, (int, np.integer)) or isinstance(n, bool) or n < 1:
         raise InvalidParameterError("n", n, "must be an integer >= 1")
     rng = np.random.default_rng(seed)

@@ -93,9 +93,9 @@ def disturbance_magnitude(plant: Any, controller: Any, omega: Any) -> np.ndarray
     >>> import numpy as np, smithpred as sp
     >>> d = sp.design.constant_rejection(a=1.0, Td_hat=0.2)
     >>> m = sp.disturbance_magnitude(sp.tf([20], [1, 0]) * sp.delay(0.2),
-    ...                              sp.SmithPredictor(d, 20.0), [1e-4])
-    >>> bool(m[0] < 1e-3)    # constant disturbances rejected (type 1)
-    True
+    ...                              sp.SmithPredictor(d, 20.0), [1e-4, 1e-3])
+    >>> round(float(m[1] / m[0]), 4)    # |T_yd| ~ ω: constant disturbances rejected (type 1)
+    10.0
     """
     w = np.atleast_1d(np.asarray(omega, dtype=float)).reshape(-1)
     if not np.all(np.isfinite(w)) or np.any(w < 0):

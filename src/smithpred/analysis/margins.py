@@ -97,8 +97,10 @@ class Margins:
 
 
 def _brackets(values: np.ndarray) -> np.ndarray:
+    """Intervals where the sign bit changes (an exact zero at a grid point counts once)."""
     finite = np.isfinite(values[:-1]) & np.isfinite(values[1:])
-    return np.flatnonzero(finite & (np.sign(values[:-1]) * np.sign(values[1:]) < 0))
+    neg = np.signbit(values)
+    return np.flatnonzero(finite & (neg[:-1] != neg[1:]))
 
 
 def _illinois(f, a: np.ndarray, b: np.ndarray, iterations: int = 100) -> np.ndarray:
@@ -147,7 +149,7 @@ def margins(G: Any, omega_min: float | None = None, omega_max: float | None = No
     >>> import numpy as np, smithpred as sp
     >>> m = sp.margins(2.0 * sp.delay(0.3) * sp.tf([1], [1, 0]))   # K e^(-Ls)/s
     >>> round(m.crossover_frequency, 9), round(m.phase_margin_deg, 6)   # K, 90° - K L 180/π
-    (2.0, 55.622539)
+    (2.0, 55.622532)
     >>> round(m.gain_margin_upper, 9) == round(np.pi / (2 * 2.0 * 0.3), 9)
     True
     """

@@ -19,11 +19,11 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import InvalidParameterError
-from ..lti import as_delay_lti
+from ..errors import IllConditionedError, InvalidParameterError
+from ..lti import DelayLTI, as_delay_lti
 from .charfun import RetardedForm, characteristic_phase, retarded_form
 from .contour import Piece, sample_path, winding_increments
-from .stability import is_pole
+from .stability import is_pole, stability_report
 
 __all__ = ["rightmost_roots"]
 
@@ -116,7 +116,9 @@ def rightmost_roots(closed_loop: Any, n: int = 6, degree: int = 32,
         Number of roots to return (with multiplicity).
     degree : int
         Chebyshev degree ``N`` of the spectral discretisation; roots with
-        ``|s|·θ_max`` up to roughly ``N`` are captured.
+        ``|s|·θ_max`` up to roughly ``N`` are captured. The result is checked with the argument
+        principle (the number of characteristic roots right of the ``n``-th one found must
+        equal the number found there); the degree is doubled, up to twice, if it is not.
     keep_hidden : bool
         Keep characteristic roots of the realisation that are not poles of the transfer
         matrix (hidden modes); by default they are dropped.
@@ -135,7 +137,9 @@ def rightmost_roots(closed_loop: Any, n: int = 6, degree: int = 32,
     >>> from scipy.special import lambertw
     >>> T = sp.feedback(0.5 * sp.delay(1.0) * sp.tf([1], [1, 0]))   # s + 0.5 e^(-s) = 0
     >>> r = sp.rightmost_roots(T, n=2)
-    >>> bool(np.allclose(r[0], lambertw(-0.5, 0)))                  # s = W(-K L)/L
+    >>> np.round(r, 6)
+    array([-0.794024-0.770112j, -0.794024+0.770112j])
+    >>> bool(np.isclose(r[1], lambertw(-0.5, 0)))                   # s = W_0(-K L)/L
     True
     """
     if not isinstance(n, (int, np.integer)) or n < 1:
@@ -146,25 +150,60 @@ def rightmost_roots(closed_loop: Any, n: int = 6, degree: int = 32,
     form = retarded_form(sys)
     if sys.nstates == 0:
         return np.zeros(0, dtype=complex)
-    eig = np.linalg.eigvals(_generator(form, int(degree)))
     if form.thetas.size == 0:
+        eig = np.linalg.eigvals(form.A)
         roots = np.array([z for z in eig if keep_hidden or is_pole(sys, complex(z))],
                          dtype=complex)
-    else:
-        roots = _refined_roots(sys, form, eig, n, keep_hidden)
-    order = np.lexsort((roots.imag, -np.round(roots.real, 9)))
-    return roots[order][:n]
+        return _sorted(roots)[:n]
+    deg = int(degree)
+    for _ in range(3):
+        visible, hidden = _refined_roots(sys, form, np.linalg.eigvals(_generator(form, deg)), n)
+        if _complete(sys, visible, hidden, n):
+            break
+        deg *= 2
+    roots = np.concatenate([visible, hidden]) if keep_hidden else visible
+    return _sorted(roots)[:n]
 
 
-def _refined_roots(sys, form: RetardedForm, eig: np.ndarray, n: int,
-                   keep_hidden: bool) -> np.ndarray:
-    """Newton-refine the discretised eigenvalues rightmost first, until ``n`` roots are found
-    and every remaining candidate lies to their left; group, count, drop hidden modes."""
+def _sorted(roots: np.ndarray) -> np.ndarray:
+    return roots[np.lexsort((roots.imag, -np.round(roots.real, 9)))]
+
+
+def _shifted(sys: DelayLTI, c: float) -> DelayLTI:
+    """The realisation whose characteristic function is ``χ(s + c)``."""
+    scale = np.exp(-c * sys.tau)
+    return DelayLTI(A=sys.A - c * np.eye(sys.nstates), B1=sys.B1, B2=sys.B2 * scale[None, :],
+                    C1=sys.C1, C2=sys.C2, D11=sys.D11, D12=sys.D12 * scale[None, :], D21=sys.D21,
+                    D22=sys.D22 * scale[None, :], tau=sys.tau)
+
+
+def _complete(sys: DelayLTI, visible: np.ndarray, hidden: np.ndarray, n: int) -> bool:
+    """Check with the argument principle that no root right of the n-th one was missed: the
+    count of characteristic roots with ``Re s > c`` (just left of the n-th visible root) must
+    equal the number found there (hidden ones included)."""
+    if visible.size == 0:
+        return True
+    cut = np.sort(visible.real)[::-1][min(n, visible.size) - 1]
+    c = cut - 1e-6 * (1.0 + abs(cut))
+    try:
+        count = stability_report(_shifted(sys, c)).rhp_roots
+    except IllConditionedError:
+        return True
+    found = np.count_nonzero(visible.real > c) + np.count_nonzero(hidden.real > c)
+    return count == found
+
+
+def _refined_roots(sys, form: RetardedForm, eig: np.ndarray, n: int
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """Newton-refine the discretised eigenvalues rightmost first, until ``n`` visible roots are
+    found and every remaining candidate lies to their left; group, count multiplicities, and
+    split into poles of the transfer matrix and hidden modes."""
     eig = eig[np.argsort(-eig.real)]
     eig = eig[eig.imag >= -1e-9 * (1 + np.abs(eig))]
     theta_max = float(form.thetas[-1])
     groups: list[complex] = []
     out: list[complex] = []
+    hidden: list[complex] = []
     for z in eig[: 400]:
         if len(out) >= n and z.real < min(r.real for r in out) - 1e-6 * (1 + abs(z)):
             break
@@ -177,10 +216,11 @@ def _refined_roots(sys, form: RetardedForm, eig: np.ndarray, n: int,
         radius = 1e-5 * (1 + abs(r))
         if abs(r.imag) < radius:
             r = complex(r.real, 0.0)   # a real root, or a cluster straddling the real axis
-        if r.imag < 0 or (not keep_hidden and not is_pole(sys, r)):
+        if r.imag < 0:
             continue
         mult = _multiplicity(sys, r, radius)
         if mult < 1:
             continue
-        out.extend([r] * mult if r.imag == 0 else [r, r.conjugate()] * mult)
-    return np.array(out, dtype=complex)
+        copies = [r] * mult if r.imag == 0 else [r, r.conjugate()] * mult
+        (out if is_pole(sys, r) else hidden).extend(copies)
+    return np.array(out, dtype=complex), np.array(hidden, dtype=complex)
