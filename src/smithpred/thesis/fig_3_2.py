@@ -41,10 +41,15 @@ def _settling_rows(ctx: ThesisContext, thesis_wh_settling: float) -> list[Compar
                   f"{fmt(ts['2.3.3'], 3)} s and 2.3.2 in {fmt(ts['2.3.2'], 3)} s, so 5.1 s is "
                   f"{owner_51}'s and 8.46 s is {owner_846}'s.")
     tol = f" (tolerance {SETTLING_REL_TOL:.0%})"
+    why_51 = (f"{resolution} With H cancelling the real zero (ω_h = {fmt(ctx.omega_h['2.3.3'])}) "
+              f"2.3.3 settles in {fmt(ts['2.3.3'], 3)} s; with the thesis's own ω_h = 0.48, "
+              f"which does not cancel it, in {fmt(thesis_wh_settling, 3)} s — the thesis's "
+              "5.1 s belongs to ω_h = 0.48 (next rows).")
     rows = [
         number_row(f"§3.2.1: 2 % settling time, 5.1 s (attributed to {owner_51})", "5.1",
                    ts[owner_51], rel_tol=SETTLING_REL_TOL, unit=" s", digits=3,
-                   why=f"{resolution} Ours is outside the tolerance{tol}.",
+                   why=why_51 if owner_51 == "2.3.3" else
+                   f"{resolution} Ours is outside the tolerance{tol}.",
                    note=resolution + tol),
         number_row(f"§3.2.1: 2 % settling time, 8.46 s (printed '2.3.3', computed: {owner_846})",
                    "8.46", ts[owner_846], rel_tol=SETTLING_REL_TOL, unit=" s", digits=3,

@@ -23,6 +23,7 @@ TITLE = "Fig. 3.4: Disturbance rejection property of the controllers, |T_yd(jω)
 LOW = 0.01
 #: "almost the same": low-frequency magnitudes within this factor of each other.
 ALMOST_SAME = 2.0
+SHORT = {"2.3.2": "2.3.2", "2.3.3": "2.3.3", "matausek_micic": "benchmark"}
 
 
 def build(ctx: ThesisContext) -> Item:
@@ -46,7 +47,8 @@ def build(ctx: ThesisContext) -> Item:
     rows = (
         claim_row("§3.2.2: 2.3.2 rejects constant disturbances fastest (lowest |T_yd| at low ω)",
                   "2.3.2 fastest",
-                  f"|T_yd(j{LOW:g})|: " + ", ".join(f"{i} {fmt(low[i], 3)}" for i in SETPOINT_IDS),
+                  f"|T_yd(j{LOW:g})|: " + ", ".join(f"{SHORT[i]} {fmt(low[i], 3)}"
+                                                    for i in SETPOINT_IDS),
                   min(low, key=low.get) == "2.3.2",
                   why="Another controller has a lower |T_yd| at low frequency."),
         claim_row("§3.2.2: the benchmark and 2.3.3 react almost the same to constant "
@@ -65,7 +67,8 @@ def build(ctx: ThesisContext) -> Item:
                   why="Cv does not have its poles exactly at ±1.5j."),
         claim_row("§3.2.2: no controller has the lowest |T_yd| at all frequencies (waterbed)",
                   "none best everywhere",
-                  "lowest somewhere on the grid: " + ", ".join(winners), len(winners) > 1,
+                  "lowest somewhere on the grid: " + ", ".join(SHORT[i] for i in winners),
+                  len(winners) > 1,
                   why="One controller has the lowest |T_yd| on the whole grid."),
     )
     return Item(

@@ -90,7 +90,33 @@ def _coefficient_rows(ctx: ThesisContext) -> list[ComparisonRow]:
                  ["1", "−1.117", "2.644", "−0.6"], m3, why=why_c0),
     ]
     rows += _factorisation_rows(ctx)
+    rows += _structure_rows(ctx)
     return rows
+
+
+def _structure_rows(ctx: ThesisContext) -> list[ComparisonRow]:
+    """(2.9) and the T0/C0 zeros of Sections 2.3.1 and 2.5, for every design."""
+    degrees, expected, same_zeros = [], [], []
+    for i in DESIGN_IDS:
+        d = ctx.designs[i]
+        q_num, q_den = tf_polys(d.Q)
+        degrees.append(max(len(q_num), len(q_den)) - 1)
+        expected.append(d.system_type + 2 * sum(m for _, m in d.sinusoids) - 1)
+        c_num, _ = tf_polys(d.C0)
+        same_zeros.append(bool(np.allclose(c_num, d.T0_numerator, rtol=1e-12, atol=1e-12)))
+    return [
+        claim_row("(2.9): minimum degree of Q = number of (real) interpolation conditions − 1",
+                  "deg Q = r − 1",
+                  ", ".join(f"{i}: deg Q = {g} (r = {e + 1})"
+                            for i, g, e in zip(DESIGN_IDS, degrees, expected, strict=True)),
+                  degrees == expected,
+                  why="A design's Q has a degree other than r − 1."),
+        claim_row("§2.3.1/§2.5: the zeros of T0 are the zeros of C0", "same zeros",
+                  "numerators equal for " + ", ".join(
+                      i for i, same in zip(DESIGN_IDS, same_zeros, strict=True) if same),
+                  all(same_zeros),
+                  why="(as + a²)D + sN differs from the numerator of C0 for some design."),
+    ]
 
 
 def _factorisation_rows(ctx: ThesisContext) -> list[ComparisonRow]:
@@ -109,7 +135,9 @@ def _factorisation_rows(ctx: ThesisContext) -> list[ComparisonRow]:
         poly_row("2.3.3: T0 numerator",
                  "(s + 0.48)(5.117s² + 2.88s + 7.217) = 5.117s³ + 5.336s² + 8.599s + 3.464",
                  ["5.117", "5.336", "8.599", "3.464"], nt, why=why),
-        number_row("2.3.3: real zero of T0", "−0.48", z, why=why),
+        number_row("2.3.3: real zero of T0", "−0.48", z,
+                   why=f"N_T(−0.48) = {fmt(residual, 3)} ≠ 0, so −0.48 is not a zero; the only "
+                       f"real root of N_T = {format_poly(nt)} is {fmt(z)} (T0 numerator row)."),
         claim_row("2.3.3: T0 poles", "(s + 1)²(s² + 2s + 3)", format_roots(d3.closed_loop_poles),
                   bool(np.allclose(np.sort_complex(d3.closed_loop_poles),
                                    np.sort_complex(np.r_[-1.0, -1.0, np.roots([1, 2, 3])]))),
