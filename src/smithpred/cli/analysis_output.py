@@ -192,10 +192,19 @@ def _robustness_figure(plt: Any, path: Path, robustness: dict[str, Any], setup: 
     """|Δm(jω)| of every member against 1/|T0(jω)| per family (Fig. 3.10)."""
     fig, axes = plt.subplots(len(robustness), 1, figsize=(7, 3.2 * len(robustness)),
                              layout="constrained", squeeze=False)
+    from matplotlib.collections import LineCollection
+
     for ax, (name, (_, rob)) in zip(axes[:, 0], robustness.items(), strict=True):
-        for row, stable in zip(rob.delta, rob.stable, strict=True):
-            ax.loglog(rob.omega, row, color="tab:red" if stable else "k", lw=0.6, alpha=0.5)
-        ax.loglog(rob.omega, rob.bound, color="tab:blue", lw=1.8, label="1/|T0(jω)|")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        delta = np.where(np.asarray(rob.delta) > 0, rob.delta, np.nan)  # log axes: drop zeros
+        curves = np.stack([np.broadcast_to(rob.omega, delta.shape), delta], axis=-1)
+        colors = ["tab:red" if stable else "k" for stable in rob.stable]
+        members = LineCollection(curves, colors=colors, linewidths=0.6, alpha=0.5)
+        members.set_in_layout(False)  # the layout need not measure thousands of curves
+        ax.add_collection(members)
+        ax.plot(rob.omega, rob.bound, color="tab:blue", lw=1.8, label="1/|T0(jω)|")
+        ax.autoscale_view()
         ax.plot([], [], color="tab:red", lw=0.8, label="|Δm(jω)|, stable member")
         if not rob.all_stable:
             ax.plot([], [], color="k", lw=0.8, label="|Δm(jω)|, unstable member")

@@ -83,18 +83,24 @@ def _vm_map(setup: Any, progress: Progress) -> Any:
                                 chunks=chunks)
 
 
-def _family_members(setup: Any, family: str) -> list[Any]:
+def _family_members(setup: Any, family: str) -> Any:
+    """The family built by :mod:`smithpred.analysis` from [plant.uncertainty]."""
     from .. import analysis as an
+    from ..config import ConfigError, Issue
+    from ..errors import SmithPredError
 
     cfg = setup.config
     values = set(cfg.uncertainty.relative.values())
-    rel = values.pop() if len(values) == 1 else cfg.uncertainty.relative
-    if family == "one_at_a_time":
-        return an.one_at_a_time(setup.model, rel=rel)
-    if family == "corners":
-        return an.corners(setup.model, rel=rel)
-    return an.monte_carlo(setup.model, rel=rel, n=cfg.analysis.monte_carlo_n,
-                          seed=cfg.analysis.seed)
+    rel = values.pop() if len(values) == 1 else dict(cfg.uncertainty.relative)
+    try:
+        if family == "one_at_a_time":
+            return an.one_at_a_time(setup.model, rel=rel)
+        if family == "corners":
+            return an.corners(setup.model, rel=rel)
+        return an.monte_carlo(setup.model, rel=rel, n=cfg.analysis.monte_carlo_n,
+                              seed=cfg.analysis.seed)
+    except SmithPredError as exc:
+        raise ConfigError(cfg.source, [Issue("plant.uncertainty", f"{family}: {exc}")]) from None
 
 
 def _robustness(setup: Any, family: str, omega: np.ndarray, progress: Progress) -> Any:

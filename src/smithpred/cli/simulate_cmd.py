@@ -66,10 +66,7 @@ def signal_samples(spec: Any, t: np.ndarray | float) -> np.ndarray:
 def _metrics(run: Any, t: np.ndarray, r: np.ndarray, y: np.ndarray, u: np.ndarray) -> dict:
     from ..simulate import iae, step_info
 
-    out: dict[str, Any] = {
-        "peak_abs_torque": float(np.max(np.abs(u))),
-        "iae": float(iae(t, r - y)),
-    }
+    out: dict[str, Any] = {}
     ref = run.reference
     if ref is not None and ref.kind == "step" and run.load is None and ref.amplitude != 0:
         on = t >= ref.start
@@ -87,7 +84,7 @@ def _metrics(run: Any, t: np.ndarray, r: np.ndarray, y: np.ndarray, u: np.ndarra
             "peak_abs_error": float(np.max(np.abs(r - y))),
             "final_abs_error": float(np.max(np.abs((r - y)[tail]))),
         }
-    return out
+    return out | {"iae": float(iae(t, r - y)), "peak_abs_torque": float(np.max(np.abs(u)))}
 
 
 def simulate_runs(setup: Any) -> list[RunResult]:
