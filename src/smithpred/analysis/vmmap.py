@@ -48,8 +48,9 @@ class VectorMarginMap:
     K, Td : numpy.ndarray
         The grid axes (true plant gain and delay in seconds).
     vm : numpy.ndarray
-        ``vm[i, j] = min_ω |1 + L(jω)|`` for ``K[i]``, ``Td[j]`` (reported for unstable points
-        too, where it is not a margin; see :attr:`vm_where_stable`).
+        ``vm[i, j] = min_ω |1 + L(jω)|`` for ``K[i]``, ``Td[j]``, at most 1 (the limit at
+        ``ω → ∞`` of a strictly proper loop); reported for unstable points too, where it is not
+        a margin (see :attr:`vm_where_stable`).
     stable : numpy.ndarray
         ``stable[i, j]``: exact closed-loop stability for ``K[i]``, ``Td[j]``.
     """
