@@ -6,7 +6,7 @@ from __future__ import annotations
 import control
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import smithpred as sp
@@ -141,3 +141,22 @@ def test_bad_input():
         sp.margins(sp.gain(np.eye(2)))
     with pytest.raises(sp.errors.InvalidParameterError):
         sp.nyquist_data(integrator_delay(1.0, 1.0), omega=[-1.0])
+
+
+@settings(max_examples=12)
+@given(k=st.floats(0.3, 3.0), td=st.floats(0.0, 0.3))
+def test_gain_and_delay_scaling_properties(k, td):
+    # properties: margins(k·G) has gain margins divided by k and the same crossovers' phase
+    # shifted only through |G| = 1/k; an extra delay td moves every PM by -ω_c·td
+    P, Cv = block_smith_loop_gain()
+    G = P * Cv
+    base = sp.margins(G)
+    scaled = sp.margins(k * G)
+    assert scaled.gain_margin_upper == pytest.approx(base.gain_margin_upper / k, rel=1e-8)
+    assert scaled.vector_margin <= 1.0
+    delayed = sp.margins(G * sp.delay(td)) if td > 0 else base
+    for c0, c1 in zip(base.crossovers, delayed.crossovers, strict=True):
+        assert c1.frequency == pytest.approx(c0.frequency, rel=1e-9)
+        expected = np.degrees(np.angle(np.exp(1j * (np.radians(c0.phase_margin_deg)
+                                                      - c0.frequency * td))))
+        assert c1.phase_margin_deg == pytest.approx(expected, abs=1e-7)

@@ -113,3 +113,20 @@ def test_flexible_loop_against_pade_model(K, Td, cv_233, arm):
     eig = np.linalg.eigvals(loop.pade(8).A)
     eig = eig[np.abs(eig) > 1e-6]
     assert sp.is_stable(loop) == bool(np.all(eig.real < 0))
+
+
+@given(seed=st.integers(0, 10_000))
+def test_verdict_is_invariant_under_state_transformations(seed):
+    # property: a similarity transform x -> T x of the realisation changes neither the
+    # characteristic roots nor the verdict (nor the hidden root at 0)
+    P, Cv = block_smith_loop_gain(K=float(10 + seed % 50), Td=0.1 + (seed % 7) / 10)
+    loop = sp.feedback(P * Cv)
+    rng = np.random.default_rng(seed)
+    T = rng.normal(size=(loop.nstates, loop.nstates)) + 3 * np.eye(loop.nstates)
+    Ti = np.linalg.inv(T)
+    moved = sp.DelayLTI(A=T @ loop.A @ Ti, B1=T @ loop.B1, B2=T @ loop.B2, C1=loop.C1 @ Ti,
+                        C2=loop.C2 @ Ti, D11=loop.D11, D12=loop.D12, D21=loop.D21, D22=loop.D22,
+                        tau=loop.tau)
+    a, b = stability_report(loop), stability_report(moved)
+    assert (a.stable, a.rhp_roots, len(a.hidden_axis_roots)) == (
+        b.stable, b.rhp_roots, len(b.hidden_axis_roots))
