@@ -326,3 +326,51 @@ def _toml_float(x: float) -> str:
     if np.isinf(x):
         return "inf" if x > 0 else "-inf"
     return repr(x)
+
+
+def test_true_plant_modes_replace_the_model_list_and_R0_hat_table():
+    text = edit("[plant.true]\nK = 20.0\nTd = 0.2\n", """[plant.true]
+K = 24.0
+modes = [{omega_tilde = 110.0, zeta_tilde = 0.2, omega = 130.0, zeta = 0.05},
+         {omega_tilde = 300.0, zeta_tilde = 0.1, omega = 320.0, zeta = 0.02}]
+""")
+    text = edit('R0_hat = "plant" ', "R0_hat = {omega0 = 90.0, zeta0 = 0.1, modes = []} ", text)
+    cfg = parse_config(text)
+    assert cfg.true_plant.K == 24.0 and cfg.true_plant.Td == 0.2  # Td from the model
+    assert cfg.true_plant.modes == (ModeSpec(110.0, 0.2, 130.0, 0.05),
+                                    ModeSpec(300.0, 0.1, 320.0, 0.02))
+    assert cfg.plant.modes == (ModeSpec(115.0, 0.22, 125.0, 0.06),)
+    assert (cfg.controller.R0_hat.omega0, cfg.controller.R0_hat.modes) == (90.0, ())
+    bad = edit("zeta0 = 0.1,", "zeta0 = 1.1,", text)
+    assert errors_of(bad) == ["controller.R0_hat.zeta0 = 1.1: must be in (0, 1)"]
+
+
+def test_signal_kinds():
+    text = edit('load = {kind = "step", amplitude = 1.0, start = 1.0}',
+                'load = {kind = "ramp", amplitude = 0.1, start = 2.0}')
+    load = parse_config(text).simulation.runs[1].load
+    assert (load.kind, load.amplitude, load.start, load.omega) == ("ramp", 0.1, 2.0, None)
+    with_omega = edit('"ramp", amplitude = 0.1', '"ramp", omega = 2.0, amplitude = 0.1', text)
+    assert errors_of(with_omega) == [
+        'simulation.runs[2].load.omega: only a sinusoid has a frequency (this is a "ramp")'
+    ]
+    assert errors_of(edit('reference = {kind = "step", amplitude = 1.0}', "")) == [
+        "simulation.runs[1]: needs a reference or a load signal (or both)"
+    ]
+
+
+PLANT_KEYS = ("omega0", "zeta0", "modes", "uncertainty")
+
+
+@given(st.sampled_from(PLANT_KEYS), st.data())
+def test_a_transposed_key_suggests_the_intended_one(key, data):
+    i = data.draw(st.integers(0, len(key) - 2))
+    typo = key[:i] + key[i + 1] + key[i] + key[i + 2:]
+    if typo == key:
+        return
+    text = edit(f"\n{key} = " if key in ("omega0", "zeta0") else f"[plant.{key}]",
+                f"\n{typo} = " if key in ("omega0", "zeta0") else f"[plant.{typo}]")
+    if key == "modes":
+        text = EXAMPLE_TOML.replace("\n[[plant.modes]]\n", f"\n[[plant.{typo}]]\n", 1)
+    messages = [m for m in errors_of(text) if "unknown key" in m]
+    assert messages == [f"plant.{typo}: unknown key; did you mean {key!r}?"]

@@ -87,7 +87,8 @@ pade_order = 2      # order of the Pade approximation of exp(-Td_hat s) in the r
 # The reference filter (thesis 2.5) H(s) = 1/(1 + s/omega_h), on the reference path only.
 [filter]
 omega_h = 0.48      # rad/s (> 0); "auto": cancel the fastest negative real zero of T0;
-                    # "none": H = 1 (default when [filter] is absent)
+                    # "none": H = 1 (default when [filter] is absent). 0.48 is the thesis's
+                    # value (3.1); T0's real zero is in fact -0.413, which "auto" cancels.
 
 # ---------------------------------------------------------------------------------------------
 # Time responses (`smithpred simulate`), with the true plant: each run writes <name>.csv
