@@ -30,7 +30,7 @@ __all__ = ["TimeResponse", "simulate", "step_response", "impulse_response"]
 Engine = Literal["auto", "numba", "numpy"]
 
 #: Default target of :func:`choose_step` (relative Hermite error per unit input step).
-DEFAULT_TOL = 1e-12
+DEFAULT_TOL = 1e-6
 
 
 @dataclass(frozen=True, eq=False)
