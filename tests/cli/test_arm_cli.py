@@ -394,3 +394,22 @@ def test_readme_error_example_is_what_the_cli_prints(tmp_path, capsys):
     assert main(["design", str(tmp_path / "myarm.toml")]) == 2
     printed = capsys.readouterr().err.replace(str(tmp_path / "myarm.toml"), "myarm.toml")
     assert printed == shown
+
+
+def test_modelling_warnings_are_printed_and_the_file_is_used(tmp_path, capsys):
+    # omega_tilde above omega breaks 0 < omega0 < omega_tilde < omega of (2.2): a warning only
+    text = EXAMPLE_TOML.replace("omega_tilde = 115.0", "omega_tilde = 130.0", 1)
+    (tmp_path / "arm.toml").write_text(text, encoding="utf-8")
+    assert main(["design", str(tmp_path / "arm.toml")]) == 0
+    out = capsys.readouterr()
+    assert out.err.startswith("smithpred design: warning: mode 1: the modelling assumption "
+                              "0 < omega0 < omega_tilde1 < omega1 of (2.2) does not hold")
+    assert "C0(s) = (5.11696 s^3" in out.out
+
+
+def test_simulate_without_runs_is_a_user_error(tmp_path, capsys):
+    text = EXAMPLE_TOML.split("\n[[simulation.runs]]\n", 1)[0] + "\n"
+    (tmp_path / "arm.toml").write_text(text, encoding="utf-8")
+    assert main(["simulate", str(tmp_path / "arm.toml"), "--out", str(tmp_path / "out")]) == 2
+    assert "has no [[simulation.runs]]" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()

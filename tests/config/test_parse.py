@@ -312,8 +312,11 @@ def test_unreadable_file(tmp_path):
 @given(st.floats(allow_nan=True, allow_infinity=True, width=64))
 def test_damping_is_accepted_exactly_inside_the_open_unit_interval(z):
     text = edit("zeta0 = 0.15 ", f"zeta0 = {_toml_float(z)} ")
-    if 0 < z < 1:
+    if 0 < z < 1 and z * 1.2 < 1:
         assert parse_config(text).plant.zeta0 == z
+    elif 0 < z < 1:  # valid, but the example's ±20% uncertainty would push it to >= 1
+        (msg,) = errors_of(text)
+        assert msg.startswith("plant.uncertainty.relative = 0.2: zeta0 would reach ")
     else:
         (msg,) = errors_of(text)
         assert msg.startswith("plant.zeta0 = ")

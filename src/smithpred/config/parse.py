@@ -13,6 +13,7 @@ from __future__ import annotations
 import re
 import tomllib
 from pathlib import Path
+from types import MappingProxyType
 from typing import Any
 
 import numpy as np
@@ -177,7 +178,7 @@ def _uncertainty(plant_table: Table | None, plant: PlantSpec | None) -> Uncertai
     table = plant_table.table("uncertainty")
     rel_check = Check(lambda v: 0 <= v < 1, "must be in [0, 1) (a relative uncertainty)")
     if table is None:
-        return UncertaintySpec({name: 0.0 for name in plant.parameter_names()})
+        return UncertaintySpec(MappingProxyType(dict.fromkeys(plant.parameter_names(), 0.0)))
     default = table.number("relative", rel_check, required=False, default=0.0)
     nominal = plant.parameter_values()
     relative = {}
@@ -193,7 +194,7 @@ def _uncertainty(plant_table: Table | None, plant: PlantSpec | None) -> Uncertai
                 f"{name} would reach {nominal[name] * (1 + rel):g}; damping must stay in (0, 1)",
             )
     table.finish()
-    return UncertaintySpec(relative)
+    return UncertaintySpec(MappingProxyType(relative))
 
 
 # -------------------------------------------------------------------------------------- design

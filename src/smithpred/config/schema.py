@@ -9,6 +9,7 @@ filter (2.5) H(s) = 1/(1 + s/ω_h).
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Literal
 
@@ -111,10 +112,11 @@ class PlantSpec:
 class UncertaintySpec:
     """Relative uncertainty of each plant parameter: the true value lies in nominal·(1 ± rel).
 
-    ``relative`` maps every parameter name of the plant to its relative uncertainty in [0, 1).
+    ``relative`` maps every parameter name of the plant to its relative uncertainty in [0, 1)
+    (read-only).
     """
 
-    relative: dict[str, float]
+    relative: Mapping[str, float]
 
 
 @dataclass(frozen=True)
