@@ -68,7 +68,9 @@ def _settling_rows(ctx: ThesisContext, thesis_wh_settling: float) -> list[Compar
         thesis_wh_settling, rel_tol=SETTLING_REL_TOL, unit=" s", digits=3,
         why="H = 1/(1 + s/0.48) leaves T0's zero at −0.4132 uncancelled, which changes the "
             "slow tail of the response.",
-        note="The 0.48-vs-0.4132 mismatch of ω_h barely moves the settling time" + tol + "."))
+        note=f"With ω_h = 0.48 the zero at −0.4132 is not cancelled and the response settles "
+             f"faster ({fmt(thesis_wh_settling, 3)} s vs {fmt(ts['2.3.3'], 3)} s with the zero "
+             f"cancelled): the thesis's 5.1 s is this configuration{tol}."))
     return rows
 
 
