@@ -59,11 +59,6 @@ def tf_polys(sys_tf: Any) -> tuple[np.ndarray, np.ndarray]:
     return (np.asarray(sys_tf.num[0][0], dtype=float), np.asarray(sys_tf.den[0][0], dtype=float))
 
 
-def tf_str(sys_tf: Any) -> str:
-    num, den = tf_polys(sys_tf)
-    return f"({poly_str(num)}) / ({poly_str(den)})"
-
-
 def tf_json(sys_tf: Any) -> dict[str, list[float]]:
     num, den = tf_polys(sys_tf)
     return {"num": [float(x) for x in num], "den": [float(x) for x in den]}

@@ -1,6 +1,7 @@
 """Arm files: a TOML description of a plant, its design, controller, filter, simulation and
 analysis, validated into frozen dataclasses (``smithpred init|design|simulate|analyze``)."""
 
+from .build import ArmSetup, build, build_arm
 from .example import EXAMPLE_TOML
 from .parse import load_config, parse_config
 from .reader import ConfigError, Issue
@@ -24,6 +25,7 @@ __all__ = [
     "EXAMPLE_TOML",
     "AnalysisSpec",
     "ArmConfig",
+    "ArmSetup",
     "ConfigError",
     "ControllerSpec",
     "DesignSpec",
@@ -37,6 +39,8 @@ __all__ = [
     "SimulationSpec",
     "SinusoidSpec",
     "UncertaintySpec",
+    "build",
+    "build_arm",
     "load_config",
     "parse_config",
 ]

@@ -243,15 +243,6 @@ class Table:
         self.issues.bad_value(self.child_path(key), value, _with_hint(allowed, value, choices))
         return None
 
-    def boolean(self, key: str, *, default: bool) -> bool:
-        """A boolean (``true``/``false``), or ``default`` if absent."""
-        self._read.add(key)
-        value = self.data.get(key, default)
-        if not isinstance(value, bool):
-            self.issues.bad_value(self.child_path(key), value, "must be true or false")
-            return default
-        return value
-
     def table(self, key: str, *, required: bool = False, allowed: str = "a table") -> Table | None:
         """The sub-table ``key`` as a :class:`Table`, or None if absent or not a table."""
         self._read.add(key)
