@@ -1,10 +1,11 @@
-"""The stepping loop of the exact-delay simulator (one function, compiled by numba when present).
+"""The stepping loop of the exact-delay simulator (compiled by numba when present).
 
 :func:`run_python` is the plain-numpy stepping loop (array products per step). :func:`run_loops`
 is the same recursion with every product written out as loops, which numba compiles to tight code
 without temporaries; :data:`run` is its compiled form (``numba.njit(cache=True)``, so the machine
 code is reused across processes) when the optional ``fast`` extra is installed, and
-:func:`run_python` otherwise. Both give the same result up to rounding (tested). The mathematics is in :mod:`smithpred.simulate._discretise`.
+:func:`run_python` otherwise. Both give the same result up to rounding (tested). The
+mathematics is in :mod:`smithpred.simulate._discretise`.
 """
 
 from __future__ import annotations
