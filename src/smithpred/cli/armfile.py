@@ -33,7 +33,15 @@ def load_setup(args: argparse.Namespace) -> ArmSetup:
 
 
 def poly_str(coefficients: Iterable[float], var: str = "s") -> str:
-    """A descending polynomial as text: ``5.117 s^3 + 5.356 s^2 - 0.6``."""
+    """A descending polynomial as text.
+
+    Examples
+    --------
+    >>> poly_str([1.0, -1.117, 0.0, -0.6])
+    's^3 - 1.117 s^2 - 0.6'
+    >>> poly_str([-2.0, 1.0])
+    '-2 s + 1'
+    """
     c = np.trim_zeros(np.asarray(list(coefficients), dtype=float), "f")
     if c.size == 0:
         return "0"
@@ -65,7 +73,13 @@ def tf_json(sys_tf: Any) -> dict[str, list[float]]:
 
 
 def roots_str(roots: Iterable[complex]) -> str:
-    """Roots as text, conjugate pairs once with ±: ``-1 (x2), -1 ± 1.41421j``."""
+    """Roots as text, a conjugate pair once with ±, repeated roots counted.
+
+    Examples
+    --------
+    >>> roots_str([-1, -1, -1 + 2j, -1 - 2j, -0.5])
+    '-1 ± 2j, -1 (x2), -0.5'
+    """
     out: list[str] = []
     seen: list[complex] = []
     items = sorted((complex(r) for r in roots), key=lambda z: (z.real, -z.imag))

@@ -78,7 +78,37 @@ def load_config(path: str | Path) -> ArmConfig:
 
 
 def parse_config(text: str, source: str = "<string>") -> ArmConfig:
-    """Validate the TOML document ``text``; see :func:`load_config`."""
+    """Validate the TOML document ``text``; see :func:`load_config`.
+
+    Parameters
+    ----------
+    text : str
+        The arm file's contents.
+    source : str
+        The name used in error messages.
+
+    Returns
+    -------
+    ArmConfig
+
+    Raises
+    ------
+    ConfigError
+        Listing every problem (TOML path, value, what is allowed).
+
+    Examples
+    --------
+    >>> from smithpred.config import EXAMPLE_TOML, ConfigError, parse_config
+    >>> cfg = parse_config(EXAMPLE_TOML)
+    >>> cfg.plant.K, cfg.design.kind, cfg.filter.omega_h
+    (20.0, 'constant_sinusoid', 0.48)
+    >>> try:
+    ...     parse_config(EXAMPLE_TOML.replace("zeta = 0.06", "zeta = 1.3"), "arm.toml")
+    ... except ConfigError as exc:
+    ...     print(exc)
+    arm.toml: 1 problem
+      plant.modes[1].zeta = 1.3: must be in (0, 1)
+    """
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
