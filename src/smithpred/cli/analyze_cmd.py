@@ -2,9 +2,11 @@
 
 * Margins (3.3) of the loop gain G = P·Cv with the true plant (and with the model when they
   differ): gain-margin interval, phase, delay and vector margins, exact stability.
-* The vector-margin map over the true (K, Td) with the controller fixed (Fig. 3.7).
+* The vector-margin map over the true (K, Td) with the controller fixed (Fig. 3.7): the true
+  plant's flexible modes are kept and its gain and delay swept.
 * Robust stability (3.5)-(3.6) over the parameter families of [analysis.robustness] built from
-  [plant.uncertainty]: the exact stability verdict of every member and the multiplicative test.
+  [plant.uncertainty] around the model P0: the exact stability verdict of every member and the
+  multiplicative test |Δm| < 1/|T0|.
 
 Writes ``analysis.json``, ``margins.csv``, ``vm_map.csv``, ``robustness_<family>.csv`` and the
 figures ``nyquist.png``, ``disturbance.png``, ``vm_map.png``, ``robustness.png`` to DIR; a text
@@ -79,7 +81,7 @@ def _vm_map(setup: Any, progress: Progress) -> Any:
     Td = np.asarray(setup.config.analysis.vm_map_Td)
     chunks = min(Td.size, 20)
     executor = ProgressExecutor(progress.callback("VM map"), chunks)
-    return vector_margin_map(setup.controller, setup.model, K=K, Td=Td, executor=executor,
+    return vector_margin_map(setup.controller, setup.true_plant, K=K, Td=Td, executor=executor,
                                 chunks=chunks)
 
 

@@ -122,8 +122,9 @@ load = {kind = "sinusoid", amplitude = 1.0, omega = 1.5}
 # (log-spaced) or an increasing array
 frequencies = {min = 0.01, max = 1000.0, points = 600}
 
-# Vector margin over true (K, Td) with the controller fixed (thesis Fig. 3.7). Grids are
-# {min, max, points} (linear) or increasing arrays. Omit the table to skip the map.
+# Vector margin over true (K, Td) with the controller fixed (thesis Fig. 3.7): the true plant's
+# modes are kept, its gain and delay swept. Grids are {min, max, points} (linear) or increasing
+# arrays. Omit the table to skip the map.
 [analysis.vm_map]
 K = {min = 1.0, max = 60.0, points = 30}
 Td = {min = 0.0, max = 0.55, points = 23}
