@@ -70,10 +70,13 @@ def build(ctx: ThesisContext) -> Item:
         claim_row("§3.3/Fig. 3.8: better margins at the expense of slight performance loss "
                   "(set-point)", "slower, slightly",
                   f"2 % settling {fmt(float(info_n.settling_time), 3)} s → "
-                  f"{fmt(float(info_r.settling_time), 3)} s",
+                  f"{fmt(float(info_r.settling_time), 3)} s "
+                  f"({100 * (info_r.settling_time / info_n.settling_time - 1):+.0f} %)",
                   float(info_r.settling_time) >= float(info_n.settling_time),
                   why="The re-tuned loop settles faster than the original, so there is no "
-                      "set-point performance loss."),
+                      "set-point performance loss.",
+                  note="Criterion: a loss exists (slower settling); whether its size is "
+                       "'slight' is left to the reader."),
     )
     results = {"vm_map": {"retuned": {
         "vector_margin": float(m1.vector_margin),

@@ -36,10 +36,12 @@ def build(ctx: ThesisContext) -> Item:
     row = claim_row(
         "§3.3/Fig. 3.9: better margins at the expense of slight performance loss (disturbance)",
         "slightly worse rejection",
-        f"peak |T_yd| {fmt(peak0, 4)} → {fmt(peak1, 4)}; |T_yd(j0.01)| "
-        f"{fmt(float(nominal[0]), 3)} → {fmt(float(retuned[0]), 3)}",
+        f"peak |T_yd| {fmt(peak0, 4)} → {fmt(peak1, 4)} ({100 * (peak1 / peak0 - 1):+.0f} %); "
+        f"|T_yd(j0.01)| {fmt(float(nominal[0]), 3)} → {fmt(float(retuned[0]), 3)}",
         peak1 >= peak0 or float(retuned[0]) >= float(nominal[0]),
-        why="The re-tuned controller rejects disturbances at least as well everywhere.")
+        why="The re-tuned controller rejects disturbances at least as well everywhere.",
+        note="Criterion: a loss exists (larger peak or low-frequency |T_yd|); whether its size "
+             "is 'slight' is left to the reader.")
     return Item(
         id=ID, kind=KIND, title=TITLE,
         explanation=(
