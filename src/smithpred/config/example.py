@@ -17,7 +17,8 @@ EXAMPLE_TOML = """\
 #   P(s) = K/s * exp(-Td s) * R0(s)
 #   R0(s) = w0^2/(s^2 + 2 z0 w0 s + w0^2) * prod_k (s^2/wt_k^2 + 2 zt_k s/wt_k + 1)
 #                                                 / (s^2/w_k^2  + 2 z_k s/w_k   + 1)
-# with 0 < omega0 < omega_tilde_k < omega_k and every damping ratio in (0, 1).
+# Every damping ratio in (0, 1); 0 < omega0 < omega_tilde_k < omega_k is expected (thesis 2.2),
+# a file that breaks it is still used, with a warning.
 [plant]
 K = 20.0          # velocity gain, > 0 (required)
 Td = 0.2          # dead time [s], >= 0 (required)
