@@ -4,10 +4,11 @@ of error, with the exact messages a user sees."""
 from __future__ import annotations
 
 import re
+import tomllib
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import example, given
 from hypothesis import strategies as st
 
 from smithpred.config import (
@@ -18,6 +19,7 @@ from smithpred.config import (
     load_config,
     parse_config,
 )
+from smithpred.config.reader import format_value
 
 
 def errors_of(text: str) -> list[str]:
@@ -377,3 +379,11 @@ def test_a_transposed_key_suggests_the_intended_one(key, data):
         text = EXAMPLE_TOML.replace("\n[[plant.modes]]\n", f"\n[[plant.{typo}]]\n", 1)
     messages = [m for m in errors_of(text) if "unknown key" in m]
     assert messages == [f"plant.{typo}: unknown key; did you mean {key!r}?"]
+
+
+@given(st.one_of(st.text(), st.integers(-10**6, 10**6), st.booleans(),
+                 st.floats(allow_nan=False, width=64)))
+@example("tab\there, DEL \x7f, quote \" and backslash \\")
+def test_values_are_quoted_as_they_would_be_written_in_toml(value):
+    # format_value(v) is TOML that reads back as v (used in every "path = value: ..." message)
+    assert tomllib.loads(f"x = {format_value(value)}")["x"] == value
