@@ -43,7 +43,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         "DIR.",
     )
     add_file_argument(p)
-    p.add_argument("--out", type=Path, required=True, help="output directory (created)")
+    p.add_argument("--out", type=Path, required=True, metavar="DIR",
+                   help="output directory (created; existing files are overwritten)")
     p.add_argument("--json", action="store_true", help="print the results as JSON")
     p.set_defaults(func=run)
 

@@ -29,7 +29,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         "write DIR/<run>.csv and DIR/<run>.png and print step metrics.",
     )
     add_file_argument(p)
-    p.add_argument("--out", type=Path, required=True, help="output directory (created)")
+    p.add_argument("--out", type=Path, required=True, metavar="DIR",
+                   help="output directory (created; existing files are overwritten)")
     p.add_argument("--json", action="store_true", help="print the metrics as JSON")
     p.set_defaults(func=run)
 
