@@ -1,16 +1,16 @@
 """Characteristic roots of systems with delays: spectral discretisation refined by Newton.
 
-The realisation is put in retarded form ``x' = A x + Σ_k A_k x(t − θ_k)``
-(:func:`.charfun.retarded_form`). Its infinitesimal generator, acting on functions on
-``[−θ_max, 0]``, is discretised by Chebyshev collocation on ``N + 1`` extremal nodes (Breda,
-Maset and Vermiglio's spectral method): the derivative rows are the Chebyshev differentiation
-matrix, the row at ``θ = 0`` is ``A φ(0) + Σ_k A_k φ(−θ_k)`` with ``φ(−θ_k)`` the barycentric
-interpolant. The rightmost eigenvalues of that matrix approximate the rightmost characteristic
-roots with spectral accuracy; each is then refined by Newton's method on
-``det T(s) = det(sI − A − Σ A_k e^(−sθ_k))`` (step ``1/tr(T(s)^(-1) T'(s))``). Refined roots are
-grouped, their multiplicity taken from the argument principle on a small circle, and roots that
-are not poles of the transfer matrix (hidden modes of the realisation, ``../shared/design/MATH.md``
-§2) are dropped.
+Each delay of the LFT realisation is a transport equation: ``u_i(t, θ) = z_i(t + θ)`` on
+``[−τ_i, 0]`` with ``∂_t u_i = ∂_θ u_i``, fed at ``θ = 0`` by ``z_i = C2_i x + D22_i w`` and read
+at ``θ = −τ_i`` as ``w_i``. Collocating every ``u_i`` at extremal Chebyshev nodes (a spectral
+discretisation of the infinitesimal generator, in the spirit of Breda, Maset and Vermiglio)
+gives a matrix of size ``n + n_w N`` whose rightmost eigenvalues approximate the rightmost
+characteristic roots with spectral accuracy. Each is refined by Newton's method on
+``det T(s) = det(sI − A − Σ A_k e^(−sθ_k))`` (the retarded form, :func:`.charfun.retarded_form`;
+step ``1/tr(T(s)^(-1) T'(s))``). Refined roots are grouped, their multiplicity taken from the
+argument principle on a small circle, roots that are not poles of the transfer matrix (hidden
+modes of the realisation, ``../shared/design/MATH.md`` §2) set apart, and the result checked by
+the argument principle on a line just left of the ``n``-th root.
 """
 
 from __future__ import annotations
@@ -43,35 +43,33 @@ def _chebyshev(n: int) -> tuple[np.ndarray, np.ndarray]:
     return x, d
 
 
-def _barycentric_row(x: np.ndarray, point: float) -> np.ndarray:
-    """Lagrange basis values at ``point`` for the extremal Chebyshev nodes ``x``."""
-    n = x.size - 1
-    w = (-1.0) ** np.arange(n + 1)
-    w[0] *= 0.5
-    w[-1] *= 0.5
-    diff = point - x
-    hit = np.isclose(diff, 0.0, atol=1e-14)
-    if hit.any():
-        row = np.zeros(n + 1)
-        row[np.argmax(hit)] = 1.0
-        return row
-    terms = w / diff
-    return terms / terms.sum()
+def _generator(sys: DelayLTI, degree: int) -> np.ndarray:
+    """Collocation matrix of the loop with each delay a transport equation on ``[−τ_i, 0]``.
 
-
-def _generator(form: RetardedForm, degree: int) -> np.ndarray:
-    n = form.A.shape[0]
-    if form.thetas.size == 0:
-        return form.A
-    theta_max = float(form.thetas[-1])
-    x, d = _chebyshev(degree)
-    big = np.kron(d * (2.0 / theta_max), np.eye(n))
-    top = np.zeros((n, n * (degree + 1)))
-    top[:, :n] = form.A
-    for theta, mat in zip(form.thetas, form.mats, strict=True):
-        row = _barycentric_row(x, 1.0 - 2.0 * theta / theta_max)
-        top += np.kron(row[None, :], mat)
-    big[:n, :] = top
+    The delayed signal ``u_i(t, θ) = z_i(t + θ)`` obeys ``∂_t u_i = ∂_θ u_i`` with the boundary
+    value ``u_i(t, 0) = C2_i x + D22_i w`` and ``w_i = u_i(t, −τ_i)``. ``u_i`` is collocated at
+    the ``N + 1`` extremal Chebyshev nodes of ``[−τ_i, 0]``; the boundary node is eliminated, so
+    the state is ``x`` and ``N`` values per delay: size ``n + n_w N`` (instead of ``n (N + 1)``
+    for the state history), the same spectrum.
+    """
+    n, nw, N = sys.nstates, sys.ndelays, degree
+    _, d = _chebyshev(N)
+    size = n + nw * N
+    big = np.zeros((size, size))
+    big[:n, :n] = sys.A
+    last = [n + i * N + (N - 1) for i in range(nw)]          # u_i at θ = −τ_i (node N)
+    for i in range(nw):
+        big[:n, last[i]] += sys.B2[:, i]
+    for i, tau in enumerate(sys.tau):
+        rows = slice(n + i * N, n + (i + 1) * N)              # nodes 1..N of delay i
+        scale = 2.0 / float(tau)
+        big[rows, n + i * N:n + (i + 1) * N] += scale * d[1:, 1:]
+        # boundary node u_i(0) = C2_i x + Σ_k D22_ik u_k(−τ_k)
+        coupling = scale * d[1:, 0]
+        big[rows, :n] += np.outer(coupling, sys.C2[i, :])
+        for k in range(nw):
+            if sys.D22[i, k] != 0:
+                big[rows, last[k]] += coupling * sys.D22[i, k]
     return big
 
 
@@ -104,7 +102,7 @@ def _multiplicity(sys, center: complex, radius: float) -> int:
     return int(round(turns)) if np.isfinite(turns) else 0
 
 
-def rightmost_roots(closed_loop: Any, n: int = 6, degree: int = 32,
+def rightmost_roots(closed_loop: Any, n: int = 6, degree: int = 48,
                     keep_hidden: bool = False) -> np.ndarray:
     """The ``n`` rightmost characteristic roots of a system with delays.
 
@@ -157,7 +155,7 @@ def rightmost_roots(closed_loop: Any, n: int = 6, degree: int = 32,
         return _sorted(roots)[:n]
     deg = int(degree)
     for _ in range(3):
-        visible, hidden = _refined_roots(sys, form, np.linalg.eigvals(_generator(form, deg)), n)
+        visible, hidden = _refined_roots(sys, form, np.linalg.eigvals(_generator(sys, deg)), n)
         if _complete(sys, visible, hidden, n):
             break
         deg *= 2
