@@ -85,7 +85,7 @@ def write_report(items: tuple[Item, ...], out_dir: Path, *, quick: bool,
 
 def reproduce(out_dir: str | Path = "report", *, quick: bool = False,
               progress: Callable[[str], None] | None = None,
-              workers: int = 2) -> ReproduceSummary:
+              workers: int = 1) -> ReproduceSummary:
     """Recompute every figure and table of thesis Chapters 2–3 and write the report.
 
     Parameters
@@ -97,7 +97,8 @@ def reproduce(out_dir: str | Path = "report", *, quick: bool = False,
     progress : callable, optional
         Receives one line per figure/table with its elapsed time, then one for the writing.
     workers : int
-        Processes rendering the figures (PNG and SVG) while the next entries are computed;
+        Processes rendering the figures (PNG and SVG) while the next entries are computed
+        (default 1: on a 2-core machine a second renderer only competes with the computation);
         0 renders in this process. The files are the same either way.
 
     Returns
