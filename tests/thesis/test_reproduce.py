@@ -207,3 +207,38 @@ def test_known_verdicts(results):
     assert status("direct (p = 30): C0p numerator") == ["differs"]
     assert set(status("2.3.2 (a = 1.75, e = 0.75): b")) == {"match"}
     assert status("K/K̂ = 0.7") == ["match"]
+
+
+def _settling_time(t, y, band=0.02):
+    outside = np.flatnonzero(np.abs(y - 1.0) > band)
+    return t[outside[-1] + 1]
+
+
+def test_setpoint_settling_against_an_independent_rational_simulation(results):
+    # nominal loop: T0·H = N_T/((s + a)²D) · ω_h/(s + ω_h) · e^(−0.2s) (2.20); the flexible modes
+    # cancel against R̂ε^(-1) up to 1/(1 + εs)² (ε = 1e-3, a ~2 ms lag). scipy's rational step,
+    # shifted by the delay, is independent of smithpred.simulate.
+    from scipy import signal
+
+    d = results["designs"]["2.3.2"]
+    num = np.polymul(d["C0"]["num"], [0.5])
+    den = np.polymul(np.poly([-1.75, -1.75, -0.75]), [1.0, 0.5])
+    t = np.linspace(0, 20, 200001)
+    _, y = signal.step((num, den), T=t)
+    expected = _settling_time(t, y) + TD
+    assert results["setpoint"]["2.3.2"]["settling_time_s"] == pytest.approx(expected, abs=0.02)
+
+
+def test_reference_filter_example_closed_form(results):
+    # Fig. 2.4 without filter: 5/(s² + s + 5), ζ = 1/(2√5): overshoot exp(−πζ/√(1 − ζ²))
+    zeta = 1 / (2 * np.sqrt(5))
+    over = 100 * np.exp(-np.pi * zeta / np.sqrt(1 - zeta**2))
+    ex = results["reference_filter_example"]
+    assert ex["omega_h"][0] is None
+    assert ex["overshoot_pct"][0] == pytest.approx(over, abs=0.05)
+
+
+def test_exact_notch_of_2_3_3(results):
+    # Cv has poles at ±1.5j, so T_yd = P/(1 + P Cv) vanishes there (internal model principle)
+    assert results["disturbance"]["2.3.3"]["abs_Tyd_at_1.5"] < 1e-9
+    assert results["disturbance"]["2.3.2"]["abs_Tyd_at_1.5"] > 1.0
