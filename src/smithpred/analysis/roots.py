@@ -80,9 +80,11 @@ def _newton(form: RetardedForm, s: complex, iterations: int = 60) -> complex | N
     previous = np.inf
     for _ in range(iterations):
         try:
-            step = 1.0 / np.trace(np.linalg.solve(form.matrix(s), form.derivative(s)))
+            trace = np.trace(np.linalg.solve(form.matrix(s), form.derivative(s)))
         except np.linalg.LinAlgError:
             return s
+        with np.errstate(divide="ignore", invalid="ignore"):
+            step = 1.0 / trace
         if not np.isfinite(step):
             return None
         if abs(step) > 2.0 * previous:
