@@ -52,7 +52,10 @@ def nyquist_item(ctx: ThesisContext, design_id: str, item_id: str, title: str) -
             "delays, on an adaptive frequency grid, zoomed to the critical point −1. The dotted "
             f"circle has radius VM = {fmt(vm, 3)} (closest approach at ω = "
             f"{fmt(float(m.vector_margin_frequency), 3)} rad/s). The curve starts at infinity "
-            "(the integrators of Cv and the plant) and spirals to 0 (the delay)."),
+            "(the integrators of Cv and the plant) and spirals to 0 (the delay)."
+            + "".join(f" It also passes through infinity at ω = {fmt(w)} rad/s, where Cv has its "
+                      f"internal-model poles ±{fmt(w)}j." for w, _ in
+                      ctx.designs[design_id].sinusoids)),
         data=DataTable.from_columns({"omega": data.omega, "re_G": g.real, "im_G": g.imag}),
         figure=fig,
         comparison=(row,),
