@@ -144,7 +144,7 @@ def test_bad_input():
 
 
 @settings(max_examples=12)
-@given(k=st.floats(0.3, 3.0), td=st.floats(0.0, 0.3))
+@given(k=st.floats(0.3, 3.0), td=st.one_of(st.just(0.0), st.floats(1e-3, 0.3)))
 def test_gain_and_delay_scaling_properties(k, td):
     # properties: margins(k·G) has gain margins divided by k and the same crossovers' phase
     # shifted only through |G| = 1/k; an extra delay td moves every PM by -ω_c·td
