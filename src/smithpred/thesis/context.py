@@ -132,6 +132,12 @@ class ThesisContext:
         return out
 
     @cached_property
+    def benchmark_proportional(self) -> Any:
+        """The benchmark with the proportional disturbance controller K0 = 1/(e K̂ L) instead of
+        the default PD one (for the robustness comparison of Fig. 3.10 only)."""
+        return thesis_benchmark(eps=EPS, modes_hat=self.arm, disturbance_controller=None)
+
+    @cached_property
     def omega_h(self) -> dict[str, float | None]:
         """ω_h of the reference filter per controller: the fastest real zero of T0 when there
         is one (2.5), 0.5 for 2.3.2 (Section 3.1), none for the benchmark."""

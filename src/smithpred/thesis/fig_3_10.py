@@ -73,6 +73,14 @@ def build(ctx: ThesisContext) -> Item:
                   why="Some member violates |Δm(jω)| < 1/|T0(jω)| on the grid.")
         for i in PROPOSED
     ]
+    rs_p = analysis.robust_stability(ctx.benchmark_proportional, ctx.arm, box, omega=w,
+                                     curves=False)
+    unstable_p = int(np.sum(~np.asarray(rs_p.stable)))
+    results["matausek_micic_proportional_Cd"] = {
+        "corners_robust": rs_p.robustly_stable,
+        "corners_closed_loop_stable": rs_p.all_stable,
+        "corners_unstable_count": unstable_p,
+    }
     mm = results["matausek_micic"]
     rows.append(claim_row(
         "§3.3: the benchmark is unstable for combined perturbations of the parameters",
@@ -82,8 +90,10 @@ def build(ctx: ThesisContext) -> Item:
             f"{i} {results[i]['corners_unstable_count']}" for i in PROPOSED),
         not mm["corners_closed_loop_stable"],
         why="Every corner of the ±20 % box is stable with the reconstructed benchmark.",
-        note="Depends on the reconstructed benchmark (MATH.md §9) and its default PD disturbance "
-             "controller; the thesis gives neither."))
+        note="Depends on the reconstructed benchmark (MATH.md §9), whose structure and "
+             "disturbance controller the thesis does not give: with the default PD disturbance "
+             f"controller {mm['corners_unstable_count']} corners are unstable, with the "
+             f"proportional rule K0 = 1/(e K̂ L) {unstable_p}."))
     return Item(
         id=ID, kind=KIND, title=TITLE,
         explanation=(
