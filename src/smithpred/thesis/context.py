@@ -14,8 +14,8 @@ Parameters of the thesis examples
   2.3.4 (no example in the thesis; the design layer's Table 2.1 choice): a = 1, e = 2, f = 3,
   n = 1, ω_d = 1.5 rad/s.
 * Matausek–Mićić: :func:`smithpred.design.benchmark.thesis_benchmark` (K̂ = 20, L = 0.2 s,
-  Tr calibrated to the thesis's 13.12 s settling time, default disturbance gain, the same
-  R̂ε^(-1)); the thesis gives none of its parameters.
+  Tr calibrated to the thesis's 13.12 s settling time, the design layer's default PD
+  disturbance controller, the same R̂ε^(-1)); the thesis gives none of its parameters.
 * Position control (Section 3.4): velocity design 2.3.1 (a = 1); direct p = 30, indirect p = 5,
   reference filter ω_h = 1 rad/s.
 """
