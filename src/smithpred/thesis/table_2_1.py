@@ -10,6 +10,8 @@ approximately for the ±jω_d poles of 2.3.3/2.3.4: (1 − Padé(jω_d))/(jω_d)
 
 from __future__ import annotations
 
+import numpy as np
+
 from .. import design
 from .compare import claim_row, fmt, format_poly
 from .context import K_HAT, TD_HAT, ThesisContext
@@ -50,7 +52,18 @@ def build(ctx: ThesisContext) -> Item:
         }
     types_ok = all(int(r.system_type) == ctx.designs[r.design].system_type for r in table.rows)
     worst = max(shifts, key=lambda dp: dp[1].shift)
+    k1p = [float(r.K1p) for r in table.rows]
     rows = (
+        claim_row("§2.4: the static gains of the exact and Padé controllers are matched via K1p",
+                  "compensated via K1p",
+                  "K1p = " + ", ".join(f"{fmt(k, 6)} ({r.design})"
+                                       for k, r in zip(k1p, table.rows, strict=True)),
+                  all(np.isfinite(k1p)),
+                  why="K1p could not be computed for some design.",
+                  note="K1p = 1 to rounding: the (n, n) Padé approximant matches e^(−T̂d s) to "
+                       "order 2n at s = 0, so (1 − Padé(s))/s already has the exact low-frequency "
+                       "behaviour and the compensation changes nothing."
+                  if np.allclose(k1p, 1.0, atol=1e-9) else ""),
         claim_row("§2.4: the Padé controllers keep the poles at s = 0 (type of each design)",
                   "poles at desired locations",
                   ", ".join(f"{r.design}: {int(r.system_type)}" for r in table.rows), types_ok,
