@@ -21,6 +21,7 @@ Every derivative is stored scaled, ``h^r z^{(r)}``. Discontinuities that travel 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 from math import comb, factorial
 
 import numpy as np
@@ -31,9 +32,10 @@ from ..lti import DelayLTI
 __all__ = ["Discretisation", "choose_step", "discretise", "HERMITE_ORDER"]
 
 #: Number of exact derivatives ``m`` kept at each end of a step (interpolant degree ``2m + 1``).
-HERMITE_ORDER = 3
+HERMITE_ORDER = 4
 
 
+@lru_cache(maxsize=8)
 def _hermite_to_monomial(m: int) -> np.ndarray:
     """``T`` with ``c = T d``: monomial coefficients (in ``s``) from end data ``d = [a; b]``.
 
@@ -45,7 +47,9 @@ def _hermite_to_monomial(m: int) -> np.ndarray:
         M[r, r] = factorial(r)
         for p in range(r, q1):
             M[m + 1 + r, p] = factorial(p) / factorial(p - r)
-    return np.linalg.inv(M)
+    T = np.linalg.inv(M)
+    T.setflags(write=False)
+    return T
 
 
 def _derivatives_at(m: int, a: float) -> np.ndarray:
@@ -68,27 +72,39 @@ def _shift(m: int, a: float) -> np.ndarray:
     return S
 
 
-def _gamma(A: np.ndarray, B: np.ndarray, length: float, h: float, q1: int) -> np.ndarray:
-    """``G[p] = ∫_0^L e^{A(L-σ)} B (σ/h)^p dσ`` for ``p = 0..q1-1``; shape ``(q1, n, nb)``.
+def _gamma(A: np.ndarray, blocks: list[tuple[np.ndarray, int]], length: float,
+           h: float) -> tuple[np.ndarray, list[np.ndarray]]:
+    """``e^{AL}`` and, per block ``(B, q)``, ``G[p] = ∫_0^L e^{A(L-σ)} B (σ/h)^p dσ``, ``p < q``.
 
-    One matrix exponential of the block matrix ``[[A L, B L, 0], [0, 0, I], ...]`` (Van Loan).
+    One matrix exponential of the block matrix (Van Loan)
+
+    ``[[A L, B_1 L, 0, ..., B_2 L, 0, ...], [0, 0, I, ...], ...]``
+
+    with a nilpotent chain of ``q`` levels per input block; ``G`` has shape ``(q, n, nb)``.
     """
-    n, nb = B.shape
-    out = np.zeros((q1, n, nb))
-    if length <= 0 or n == 0 or nb == 0:
-        return out
-    size = n + q1 * nb
+    n = A.shape[0]
+    size = n + sum(q * B.shape[1] for B, q in blocks)
     M = np.zeros((size, size))
     M[:n, :n] = A * length
-    M[:n, n:n + nb] = B * length
-    for p in range(q1 - 1):
-        r0 = n + p * nb
-        M[r0:r0 + nb, r0 + nb:r0 + 2 * nb] = np.eye(nb)
-    E = expm(M)
-    for p in range(q1):
-        block = E[:n, n + p * nb:n + (p + 1) * nb]
-        out[p] = block * factorial(p) * (length / h) ** p
-    return out
+    starts = []
+    col = n
+    for B, q in blocks:
+        nb = B.shape[1]
+        starts.append(col)
+        M[:n, col:col + nb] = B * length
+        for p in range(q - 1):
+            r0 = col + p * nb
+            M[r0:r0 + nb, r0 + nb:r0 + 2 * nb] = np.eye(nb)
+        col += q * nb
+    E = expm(M) if size else M
+    out = []
+    for (B, q), c0 in zip(blocks, starts, strict=True):
+        nb = B.shape[1]
+        G = np.zeros((q, n, nb))
+        for p in range(q):
+            G[p] = E[:n, c0 + p * nb:c0 + (p + 1) * nb] * factorial(p) * (length / h) ** p
+        out.append(G)
+    return E[:n, :n], out
 
 
 def choose_step(sys: DelayLTI, tol: float, m: int = HERMITE_ORDER) -> float:
@@ -156,21 +172,21 @@ def discretise(sys: DelayLTI, h: float, m: int = HERMITE_ORDER) -> Discretisatio
     lags = np.where(delta == 0.0, np.rint(ratio), lags).astype(np.int64)
     fractional = delta > 0
     A = sys.A
-    Phi = expm(A * h) if n else np.zeros((0, 0))
-    Gu = _gamma(A, sys.B1, h, h, 2)
+    # one exponential: e^{Ah}, the linear-input weights of u and the full-step weights of w
+    Phi, (Gu, Gw) = _gamma(A, [(sys.B1, 2), (sys.B2, q1)], h, h)
     GuL, GuR = Gu[0] - Gu[1], Gu[1]
     GwB = np.zeros((nw, n, q1))
     GwA = np.zeros((nw, n, q1))
     EA = np.zeros((nw, m1, q1))
     for i in range(nw):
-        b = sys.B2[:, i:i + 1]
         if not fractional[i]:
-            GwB[i] = np.einsum("pn,pq->nq", _gamma(A, b, h, h, q1)[:, :, 0], T)
+            GwB[i] = Gw[:, :, i].T @ T
             continue
+        b = sys.B2[:, i:i + 1]
         d = float(delta[i])
         a = (h - d) / h
-        GwB[i] = np.einsum("pn,pq->nq", _gamma(A, b, h - d, h, q1)[:, :, 0], T)
-        Gd = _gamma(A, b, d, h, q1)[:, :, 0]  # (q1, n): powers of θ/h on [0, δ]
+        GwB[i] = _gamma(A, [(b, q1)], h - d, h)[1][0][:, :, 0].T @ T
+        Gd = _gamma(A, [(b, q1)], d, h)[1][0][:, :, 0]  # (q1, n): powers of θ/h on [0, δ]
         GwA[i] = expm(A * (h - d)) @ Gd.T @ _shift(m, a) @ T
         EA[i] = _derivatives_at(m, a) @ T
     hA = A * h

@@ -96,7 +96,10 @@ def run_python(Phi, GuL, GuR, GwB, GwA, EA, P, Q, C1, D11, D12, lags, fractional
 def run_loops(Phi, GuL, GuR, GwB, GwA, EA, P, Q, C1, D11, D12, lags, fractional, ug, nsub, x0):
     """:func:`run_python` with every product written as a loop (for numba: no temporaries).
 
-    Same arguments, same recursion, same result up to rounding.
+    Same arguments, same recursion, same result up to rounding. The state update is one dense
+    product ``[Φ, Γ_uL, Γ_uR, Γ_w] [x; u_k; u_{k+1}; w-data]`` and the end data one product
+    ``[C2 (hA)^r, Q] [x; v]``; ``C2 (hA)^r x`` is formed once per grid point for both one-sided
+    limits, and the left data is copied when the inputs are continuous there.
     """
     K = ug.shape[0] - 1
     nu = ug.shape[1]
@@ -104,32 +107,64 @@ def run_loops(Phi, GuL, GuR, GwB, GwA, EA, P, Q, C1, D11, D12, lags, fractional,
     n = x0.size
     m1 = P.shape[0]
     q1 = 2 * m1
+    nv = nu + nw
     ny = C1.shape[0]
     ns = 3
+    any_fractional = False
     for i in range(nw):
         if lags[i] + 3 > ns:
             ns = lags[i] + 3
+        any_fractional = any_fractional or fractional[i]
+    nwq = nw * q1
+    L = n + 2 * nu + (2 * nwq if any_fractional else nwq)
+    Mx = np.zeros((n, L))
+    for a in range(n):
+        for b in range(n):
+            Mx[a, b] = Phi[a, b]
+        for c in range(nu):
+            Mx[a, n + c] = GuL[a, c]
+            Mx[a, n + nu + c] = GuR[a, c]
+        for i in range(nw):
+            for p in range(q1):
+                Mx[a, n + 2 * nu + i * q1 + p] = GwB[i, a, p]
+                if any_fractional:
+                    Mx[a, n + 2 * nu + nwq + i * q1 + p] = GwA[i, a, p]
+    R = m1 * nw
+    Pm = np.zeros((R, n))
+    Qm = np.zeros((R, m1 * nv))
+    for r in range(m1):
+        for i in range(nw):
+            for b in range(n):
+                Pm[r * nw + i, b] = P[r, i, b]
+            for l in range(r + 1):
+                for c in range(nv):
+                    Qm[r * nw + i, l * nv + c] = Q[r, l, i, c]
+    S = np.zeros(L)
     hist = np.zeros((ns, nw, q1))
-    wd = np.zeros((nw, q1))
-    v = np.zeros((m1, nu + nw))
+    wd = np.zeros((nw, q1))     # delayed data over the current step (end values, derivatives)
+    v = np.zeros(m1 * nv)
+    px = np.zeros(R)
     Y = np.zeros((K // nsub + 1, ny))
     x = x0.copy()
-    xn = np.zeros(n)
     for k in range(K + 1):
         for i in range(nw):
             j = k - lags[i]
+            base = n + 2 * nu + i * q1
+            for p in range(q1):
+                S[base + p] = hist[j % ns, i, p] if j >= 0 else 0.0
+                if any_fractional:
+                    S[base + nwq + p] = hist[(j - 1) % ns, i, p] if (fractional[i] and j >= 1) \
+                        else 0.0
             if not fractional[i]:
                 for p in range(q1):
-                    wd[i, p] = hist[j % ns, i, p] if j >= 0 else 0.0
+                    wd[i, p] = S[base + p]
             else:
                 for r in range(m1):
                     a = 0.0
                     b = 0.0
                     for p in range(q1):
-                        if j - 1 >= 0:
-                            a += EA[i, r, p] * hist[(j - 1) % ns, i, p]
-                        if j >= 0:
-                            b += EA[i, r, p] * hist[j % ns, i, p]
+                        a += EA[i, r, p] * S[base + nwq + p]
+                        b += EA[i, r, p] * S[base + p]
                     wd[i, r] = a
                     wd[i, m1 + r] = b
         if k % nsub == 0:
@@ -145,43 +180,49 @@ def run_loops(Phi, GuL, GuR, GwB, GwA, EA, P, Q, C1, D11, D12, lags, fractional,
         if k == K:
             break
         for end in range(2):
-            if end == 1:
+            if end == 1:  # propagate the state exactly over the step
+                for b in range(n):
+                    S[b] = x[b]
+                for c in range(nu):
+                    S[n + c] = ug[k, c]
+                    S[n + nu + c] = ug[k + 1, c]
                 for a in range(n):
                     acc = 0.0
+                    for b in range(L):
+                        acc += Mx[a, b] * S[b]
+                    x[a] = acc
+            if end == 1 or k == 0:  # else C2 (hA)^r x_k is still there from step k - 1
+                for ri in range(R):
+                    acc = 0.0
                     for b in range(n):
-                        acc += Phi[a, b] * x[b]
-                    for c in range(nu):
-                        acc += GuL[a, c] * ug[k, c] + GuR[a, c] * ug[k + 1, c]
-                    for i in range(nw):
-                        j = k - lags[i]
-                        if j >= 0:
-                            for p in range(q1):
-                                acc += GwB[i, a, p] * hist[j % ns, i, p]
-                        if fractional[i] and j - 1 >= 0:
-                            for p in range(q1):
-                                acc += GwA[i, a, p] * hist[(j - 1) % ns, i, p]
-                    xn[a] = acc
-                for a in range(n):
-                    x[a] = xn[a]
+                        acc += Pm[ri, b] * x[b]
+                    px[ri] = acc
             off = end * m1
+            same = end == 0 and k > 0  # inputs continuous at t_k: left data = right data
             for l in range(m1):
                 for c in range(nu):
                     if l == 0:
-                        v[l, c] = ug[k + end, c]
+                        val = ug[k + end, c]
                     elif l == 1:
-                        v[l, c] = ug[k + 1, c] - ug[k, c]
+                        val = ug[k + 1, c] - ug[k, c]
                     else:
-                        v[l, c] = 0.0
+                        val = 0.0
+                    same = same and v[l * nv + c] == val
+                    v[l * nv + c] = val
                 for i in range(nw):
-                    v[l, nu + i] = wd[i, off + l]
+                    same = same and v[l * nv + nu + i] == wd[i, off + l]
+                    v[l * nv + nu + i] = wd[i, off + l]
+            if same:
+                for r in range(m1):
+                    for i in range(nw):
+                        hist[k % ns, i, r] = hist[(k - 1) % ns, i, m1 + r]
+                continue
             for r in range(m1):
                 for i in range(nw):
-                    acc = 0.0
-                    for b in range(n):
-                        acc += P[r, i, b] * x[b]
-                    for l in range(r + 1):
-                        for c in range(nu + nw):
-                            acc += Q[r, l, i, c] * v[l, c]
+                    ri = r * nw + i
+                    acc = px[ri]
+                    for c in range((r + 1) * nv):
+                        acc += Qm[ri, c] * v[c]
                     hist[k % ns, i, off + r] = acc
     return Y
 
@@ -190,7 +231,7 @@ try:  # numba is the optional ``fast`` extra
     import numba
 
     HAVE_NUMBA = True
-    run = numba.njit(cache=True)(run_loops)
+    run = numba.njit(cache=True, fastmath=True)(run_loops)
 except ImportError:  # pragma: no cover - exercised only without the extra
     HAVE_NUMBA = False
     run = run_python

@@ -2,7 +2,7 @@
 
 The rational part is integrated exactly (exponential integrator) for inputs that are polynomial
 over each internal step, and every delay is exact: the delayed signals are read from a history of
-exact one-sided derivatives of the delay inputs, interpolated by Hermite polynomials of degree 7
+exact one-sided derivatives of the delay inputs, interpolated by Hermite polynomials of degree 9
 between internal steps — never a Padé approximation. The internal step is chosen from the system
 (its frequency content seen by the delays, the smallest delay, the requested tolerance) and
 aligned with the output grid and, whenever possible, with every delay, so that the discontinuities
