@@ -160,3 +160,20 @@ def test_gain_and_delay_scaling_properties(k, td):
         expected = np.degrees(np.angle(np.exp(1j * (np.radians(c0.phase_margin_deg)
                                                       - c0.frequency * td))))
         assert c1.phase_margin_deg == pytest.approx(expected, abs=1e-7)
+
+
+def test_several_crossovers_report_the_one_closest_to_minus_one():
+    # a lightly damped resonance makes |G| cross 1 three times; the phase margin reported is the
+    # crossover whose point on the unit circle is closest to -1 (smallest |PM|), the delay margin
+    # the smallest over all crossovers; brute force on a dense grid finds the same crossovers
+    w0, z = 10.0, 0.01
+    G = sp.tf([3.0], [1.0, 0.1]) * sp.tf([w0 * w0], [1.0, 2 * z * w0, w0 * w0]) * sp.delay(0.05)
+    m = sp.margins(G)
+    assert len(m.crossovers) == 3
+    closest = min(m.crossovers, key=lambda c: abs(c.phase_margin_deg))
+    assert m.phase_margin_deg == closest.phase_margin_deg
+    assert m.crossover_frequency == closest.frequency
+    assert m.delay_margin_s == min(c.delay_margin_s for c in m.crossovers)
+    w, g = _brute_force(G, 0.1, 100.0, n=200_000)
+    idx = np.flatnonzero(np.diff(np.sign(np.abs(g) - 1)) != 0)
+    np.testing.assert_allclose([c.frequency for c in m.crossovers], w[idx], rtol=1e-4)

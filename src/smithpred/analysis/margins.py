@@ -65,7 +65,8 @@ class Margins:
     gain_margin_lower_frequency, gain_margin_upper_frequency : float or None
         Their frequencies (rad/s).
     phase_margin_deg : float or None
-        The smallest phase margin over all gain crossovers (degrees).
+        The phase margin (degrees, in (−180, 180]) of the gain crossover closest to ``−1``, i.e.
+        with the smallest ``|PM|``; every crossover's is in ``crossovers``.
     crossover_frequency : float or None
         Its gain crossover frequency (rad/s).
     crossovers : tuple of GainCrossover
@@ -175,7 +176,7 @@ def margins(G: Any, omega_min: float | None = None, omega_max: float | None = No
     above = [p for p in phase if p.gain_factor > 1]
     lower = max(below, key=lambda p: p.gain_factor) if below else None
     upper = min(above, key=lambda p: p.gain_factor) if above else None
-    worst = min(crossings, key=lambda c: c.phase_margin_deg) if crossings else None
+    worst = min(crossings, key=lambda c: abs(c.phase_margin_deg)) if crossings else None
     vm, wvm = _vector_margin(sys, w, g)
     return Margins(
         gain_margin_lower=lower.gain_factor if lower else None,
