@@ -159,6 +159,17 @@ def main() -> str:
         f"{'yes' if t_ref / ours_ms >= 200 else 'no'} |",
         f"| error ≤ 1e-6 (y absolute, u relative) | y {ours_ey:.1e}, u {ours_eu:.1e} | "
         f"{'yes' if max(ours_ey, ours_eu) <= 1e-6 else 'no'} |",
+        "",
+        "Where the limit lies: the rational part is integrated exactly (exponential integrator), "
+        "so the internal step is limited only by how well the delayed signals are interpolated "
+        "over a step. They are Hermite polynomials of degree 9 built from exact one-sided "
+        "derivatives of the delay inputs; at the default tolerance the step is 5 ms. At 10 ms "
+        "the torque error grows to ~1e-5 of max|u| even at degree 11, most likely because the "
+        "plant output that feeds the delays carries a small trace of the ε = 1e-3 filter's "
+        "−1000 1/s modes, which no polynomial follows over 10 ms; treating those modes exactly "
+        "in the history would allow coarser steps and is not done. The numpy engine runs the "
+        "same recursion without numba, ~270× slower (CPython overhead per step), which is why "
+        "the numba kernel is the default when the `fast` extra is installed.",
     ]
     text = "\n".join(lines)
     print(text)
