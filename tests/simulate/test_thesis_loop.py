@@ -94,10 +94,20 @@ def test_thesis_loop_tight_tolerance(references):
 
 
 def test_thesis_loop_settles_like_the_thesis(references):
-    # Thesis §3.2.1 quotes a 2 % settling time of 5.1 s for the nominal 2.3.3 design (read off a
-    # figure); the exact loop gives 5.25 s (same within the resolution of the thesis's plot).
+    # Thesis §3.2.1 quotes 2 % settling times of 5.1 s (2.3.3) and 8.46 s (the text says
+    # "2.3.3" twice; the second is design 2.3.2, a = 1.75, e = 0.75, H = 1/(1 + s/0.5)). The
+    # exact loops give 5.25 s and 8.45 s: 2.3.2 agrees; for 2.3.3 ours is 0.15 s longer, and the
+    # ideal nominal response T0·H·e^(-0.2 s) (ε → 0) gives the same 5.25 s, so the difference is
+    # not the simulation's (5.25 - 0.2 = 5.05 suggests the thesis read it without the dead time).
     info = sp.step_info(T, references["nominal"][0][0], steady_state=1.0)
     mine = sp.step_info(T, sp.step_response(thesis_loop("nominal"), T).output("y"),
                         steady_state=1.0)
     assert mine.settling_time == pytest.approx(info.settling_time, abs=1e-6)
     assert mine.settling_time == pytest.approx(5.25, abs=0.01)
+    arm = FlexibleArm.thesis()
+    design = sp.design.constant_ramp_rejection(1.75, 0.75, 0.2)
+    loop = sp.velocity_loop(arm, sp.SmithPredictor(design, 20.0, 0.2, modes_hat=arm, eps=1e-3),
+                            sp.reference_filter(0.5))
+    t = np.linspace(0.0, 30.0, 3001)
+    info = sp.step_info(t, sp.step_response(loop, t).output("y"), steady_state=1.0)
+    assert info.settling_time == pytest.approx(8.46, abs=0.02)
