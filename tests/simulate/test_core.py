@@ -131,13 +131,16 @@ def test_mimo_shapes_names_and_input_selection():
 
 
 @pytest.mark.skipif(not _kernel.HAVE_NUMBA, reason="numba not installed")
-def test_numba_and_numpy_engines_agree():
+@pytest.mark.parametrize("tau", [0.3, 0.3123])  # on the grid, and the fractional-delay path
+def test_numba_and_numpy_engines_agree(tau):
     G = sp.feedback(sp.tf([2.0], [1.0, 0.0]) * sp.tf([1.0, 3.0], [1.0, 1.0, 9.0])
-                    * sp.delay(0.3), sp.delay(0.1) * 0.5)
+                    * sp.delay(tau), sp.delay(0.1) * 0.5)
     t = np.linspace(0.0, 3.0, 31)
     a = sp.step_response(G, t, engine="numba", max_step=0.01)
     b = sp.step_response(G, t, engine="numpy", max_step=0.01)
+    assert a.internal_step == b.internal_step
     np.testing.assert_allclose(a.y, b.y, rtol=0, atol=1e-12)
+    assert np.max(np.abs(a.y)) > 0.1
 
 
 @settings(max_examples=15, deadline=None)

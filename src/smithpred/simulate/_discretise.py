@@ -112,12 +112,16 @@ def choose_step(sys: DelayLTI, tol: float, m: int = HERMITE_ORDER) -> float:
 
     Between the discontinuities that the grid resolves, a delayed signal ``z`` is a sum of the
     modes ``e^{λ_i t}`` of ``A`` times polynomials. A mode of modulus ``ω = |λ_i|`` enters ``z``
-    with an amplitude of about ``|G_z(jω)|/ω`` per unit step of the inputs ``[u; w]``
-    (``G_z(s) = C_2 (sI - A)^{-1} [B_1 B_2]``, which needs no eigenvectors, so defective or
-    clustered modes are fine), and the Hermite interpolant of degree ``2m+1`` misses a fraction
-    ``(ωh)^{2m+2}/((2m+2)! 2^{2m+2})`` of it. The step is the largest ``h`` keeping every
-    product below ``tol``, and never more than the smallest delay. Polynomial content (modes at
-    0) is interpolated exactly and sets no bound.
+    with an amplitude of about ``|G_z(jω)|`` per unit step of the inputs ``[u; w]``
+    (``G_z(s) = C_2 (sI - A)^{-1} [B_1 B_2]``, evaluated without eigenvectors, so defective or
+    clustered modes are fine; resonant modes are over-estimated by about ``1/(2ζ)``), and the
+    Hermite interpolant of degree ``2m+1`` misses a fraction ``(ωh)^{2m+2}/((2m+2)! 2^{2m+2})``
+    of it. The outputs are sampled where the delayed signals are exact (grid points), so the
+    interpolation error acts only through the state equation, which integrates it: weight
+    ``1/ω``. The step is the largest ``h`` keeping ``|G_z(jω)|/ω`` times the missed fraction below
+    ``tol`` for every mode, and never more than the smallest delay. Polynomial content (modes at
+    0) is interpolated exactly and sets no bound. The estimate is a heuristic; the tests check the
+    resulting accuracy against closed forms and an independent reference.
     """
     tau_min = float(np.min(sys.tau))
     if sys.nstates == 0:

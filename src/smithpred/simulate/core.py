@@ -29,7 +29,8 @@ __all__ = ["TimeResponse", "simulate", "step_response", "impulse_response"]
 
 Engine = Literal["auto", "numba", "numpy"]
 
-#: Default target of :func:`choose_step` (relative Hermite error per unit input step).
+#: Default target of the step choice (estimated error per unit input step, see ``choose_step``);
+#: on the thesis loop it gives 5 ms steps and errors ~1e-10 (velocity), ~2e-8 of max|u| (torque).
 DEFAULT_TOL = 1e-6
 
 
