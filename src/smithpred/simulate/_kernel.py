@@ -2,13 +2,16 @@
 
 :func:`run_python` is the plain-numpy stepping loop (array products per step). :func:`run_loops`
 is the same recursion with every product written out as loops, which numba compiles to tight code
-without temporaries; :data:`run` is its compiled form (``numba.njit(cache=True)``, so the machine
-code is reused across processes) when the optional ``fast`` extra is installed, and
-:func:`run_python` otherwise. Both give the same result up to rounding (tested). The
-mathematics is in :mod:`smithpred.simulate._discretise`.
+without temporaries; :func:`run` calls its compiled form (``numba.njit(cache=True)``, so the
+machine code is reused across processes; numba is imported on first use) when the optional
+``fast`` extra is installed, and :func:`run_python` otherwise. Both give the same result up to
+rounding (tested). The mathematics is in :mod:`smithpred.simulate._discretise`.
 """
 
 from __future__ import annotations
+
+import importlib.util
+from functools import lru_cache
 
 import numpy as np
 
@@ -227,11 +230,18 @@ def run_loops(Phi, GuL, GuR, GwB, GwA, EA, P, Q, C1, D11, D12, lags, fractional,
     return Y
 
 
-try:  # numba is the optional ``fast`` extra
+#: True when the optional ``fast`` extra (numba) is installed; numba is imported on first use.
+HAVE_NUMBA = importlib.util.find_spec("numba") is not None
+
+
+@lru_cache(maxsize=1)
+def compiled():
+    """:func:`run_loops` compiled by numba (``cache=True``: reused across processes)."""
     import numba
 
-    HAVE_NUMBA = True
-    run = numba.njit(cache=True, fastmath=True)(run_loops)
-except ImportError:  # pragma: no cover - exercised only without the extra
-    HAVE_NUMBA = False
-    run = run_python
+    return numba.njit(cache=True, fastmath=True)(run_loops)
+
+
+def run(*args):
+    """The stepping loop: the numba kernel when numba is installed, else :func:`run_python`."""
+    return compiled()(*args) if HAVE_NUMBA else run_python(*args)
