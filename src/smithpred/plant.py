@@ -13,11 +13,12 @@ multiplying polynomials), and the delay is exact.
 
 from __future__ import annotations
 
-import math
 import warnings
 from dataclasses import dataclass, replace
 from typing import Any, NamedTuple
 
+from ._checks import positive as _positive
+from ._checks import real_number as _real
 from .errors import InvalidParameterError, ModellingAssumptionWarning
 from .lti import DelayLTI, delay, series, tf
 
@@ -33,21 +34,8 @@ class FlexibleMode(NamedTuple):
     zeta: float
 
 
-def _real(name: str, value: Any) -> float:
-    try:
-        x = float(value)
-    except (TypeError, ValueError) as exc:
-        raise InvalidParameterError(name, value, "must be a real number") from exc
-    if not math.isfinite(x):
-        raise InvalidParameterError(name, value, "must be finite")
-    return x
 
 
-def _positive(name: str, value: Any) -> float:
-    x = _real(name, value)
-    if x <= 0:
-        raise InvalidParameterError(name, value, "must be > 0")
-    return x
 
 
 def _damping(name: str, value: Any) -> float:

@@ -59,6 +59,8 @@ from typing import Any
 
 import numpy as np
 
+from .._checks import nonnegative as _nonnegative
+from .._checks import positive as _positive
 from ..errors import InvalidParameterError, InvalidSystemError
 from ..lti import DelayLTI, as_delay_lti, connect, delay, gain, tf
 from ..plant import FlexibleArm
@@ -80,24 +82,8 @@ THESIS_BENCHMARK_SETTLING_TIME = 13.12
 THESIS_BENCHMARK_TR = (THESIS_BENCHMARK_SETTLING_TIME - 0.2) / math.log(50.0)
 
 
-def _positive(name: str, value: Any) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError) as exc:
-        raise InvalidParameterError(name, value, "must be a real number > 0") from exc
-    if not math.isfinite(v) or v <= 0:
-        raise InvalidParameterError(name, value, "must be finite and > 0")
-    return v
 
 
-def _nonnegative(name: str, value: Any) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError) as exc:
-        raise InvalidParameterError(name, value, "must be a real number >= 0") from exc
-    if not math.isfinite(v) or v < 0:
-        raise InvalidParameterError(name, value, "must be finite and >= 0")
-    return v
 
 
 @dataclass(frozen=True)

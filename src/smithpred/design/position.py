@@ -59,13 +59,14 @@ Two observations the thesis does not make:
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import control
 import numpy as np
 
+from .._checks import nonnegative as _nonnegative
+from .._checks import positive as _positive
 from ..errors import InvalidParameterError, InvalidSystemError
 from ..lti import (
     DelayLTI,
@@ -151,24 +152,8 @@ class PositionDesign:
         return abs(num[-1] * self.Td_hat / den[-1] + 1.0)
 
 
-def _positive(name: str, value: Any) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError) as exc:
-        raise InvalidParameterError(name, value, "must be a real number > 0") from exc
-    if not math.isfinite(v) or v <= 0:
-        raise InvalidParameterError(name, value, "must be finite and > 0")
-    return v
 
 
-def _nonnegative(name: str, value: Any) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError) as exc:
-        raise InvalidParameterError(name, value, "must be a real number >= 0") from exc
-    if not math.isfinite(v) or v < 0:
-        raise InvalidParameterError(name, value, "must be finite and >= 0")
-    return v
 
 
 def _tf_polys(sys: control.TransferFunction) -> tuple[np.ndarray, np.ndarray]:

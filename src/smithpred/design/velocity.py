@@ -13,7 +13,6 @@ The thesis's four designs are presets of this one (2.3.1 (2.10), 2.3.2 (2.16)-(2
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from types import MappingProxyType
@@ -21,6 +20,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .._checks import positive
+from .._checks import real_number as _real
 from ..errors import IllConditionedError, InvalidParameterError
 from ..lti import DelayLTI, delay, series, tf
 from .interpolation import (
@@ -129,14 +130,6 @@ class VelocityDesign:
         return series(tf(self.T0_numerator, self.T0_denominator), delay(d))
 
 
-def _real(name: str, value: Any) -> float:
-    try:
-        x = float(value)
-    except (TypeError, ValueError) as exc:
-        raise InvalidParameterError(name, value, "must be a real number") from exc
-    if not math.isfinite(x):
-        raise InvalidParameterError(name, value, "must be finite")
-    return x
 
 
 def _check_td(Td_hat: Any) -> float:
@@ -317,11 +310,10 @@ def internal_model_design(
     return _design(Td_hat, a, system_type, sinusoids, D, poles, "general")
 
 
+
+
 def _positive(name: str, value: Any) -> float:
-    x = _real(name, value)
-    if x <= 0:
-        raise InvalidParameterError(name, value, "must be > 0 (it places closed-loop poles)")
-    return x
+    return positive(name, value, "must be > 0 (it places closed-loop poles)")
 
 
 def _preset(Td_hat: Any, a: Any, system_type: int, sinusoids: Any, D: np.ndarray,

@@ -20,6 +20,7 @@ from typing import Any, Literal
 
 import numpy as np
 
+from .._checks import positive as _check_positive
 from ..errors import DimensionMismatchError, InvalidParameterError, UnsupportedOperationError
 from ..lti import DelayLTI, as_delay_lti
 from . import _kernel
@@ -97,14 +98,6 @@ def _time_grid(t: Any) -> tuple[np.ndarray, float]:
     return arr, float(dt)
 
 
-def _check_positive(name: str, value: Any) -> float:
-    try:
-        x = float(value)
-    except (TypeError, ValueError) as exc:
-        raise InvalidParameterError(name, value, "must be a positive real number") from exc
-    if not np.isfinite(x) or x <= 0:
-        raise InvalidParameterError(name, value, "must be finite and > 0")
-    return x
 
 
 def _step_for(sys: DelayLTI, dt: float, tol: float, max_step: float | None) -> tuple[float, int]:
