@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from ..design.smith import controller_path
 from ..errors import InvalidParameterError, InvalidSystemError
 from ..lti import DelayLTI, as_delay_lti, feedback, series
 from ..plant import FlexibleArm
@@ -41,17 +42,7 @@ def plant_system(plant: Any) -> DelayLTI:
 
 def feedback_path(controller: Any) -> DelayLTI:
     """The controller's feedback path (SISO DelayLTI), or a typed error."""
-    try:
-        path = controller.feedback_path
-    except AttributeError as exc:
-        raise InvalidSystemError(
-            f"the controller ({type(controller).__name__}) has no feedback_path; a velocity "
-            "controller exposes reference_path and feedback_path (SISO DelayLTIs)"
-        ) from exc
-    path = as_delay_lti(path)
-    if not path.is_siso:
-        raise InvalidSystemError(f"controller.feedback_path must be SISO; shape {path.shape}")
-    return path
+    return controller_path(controller, "feedback_path")
 
 
 def loop_gain(plant: Any, controller: Any) -> DelayLTI:

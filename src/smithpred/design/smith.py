@@ -31,6 +31,7 @@ from dataclasses import dataclass
 from functools import cached_property
 from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
+from .._checks import nonnegative
 from ..errors import InvalidParameterError, InvalidSystemError, ModellingAssumptionWarning
 from ..lti import DelayLTI, as_delay_lti, connect, delay, feedback, gain, hstack, series, tf
 from ..plant import FlexibleArm
@@ -65,12 +66,7 @@ def moving_integral(T: float) -> DelayLTI:
     Exact as a transfer function (entire, value T at s = 0); the realisation has the hidden root
     at s = 0 described in the module docstring. T = 0 gives the zero gain.
     """
-    try:
-        t = float(T)
-    except (TypeError, ValueError) as exc:
-        raise InvalidParameterError("T", T, "must be a real number >= 0") from exc
-    if not math.isfinite(t) or t < 0:
-        raise InvalidParameterError("T", T, "the window length must be finite and >= 0 seconds")
+    t = nonnegative("T", T, "the window length must be finite and >= 0 seconds")
     if t == 0:
         return gain(0.0)
     return series(1.0 - delay(t), tf([1.0], [1.0, 0.0]))
@@ -222,7 +218,8 @@ def _plant(plant: Any) -> DelayLTI:
     return p
 
 
-def _path(controller: Any, name: str) -> DelayLTI:
+def controller_path(controller: Any, name: str) -> DelayLTI:
+    """``controller.<name>`` (``reference_path`` or ``feedback_path``) as a SISO DelayLTI."""
     try:
         path = getattr(controller, name)
     except AttributeError as exc:
@@ -250,7 +247,8 @@ def controller_block(controller: Any) -> DelayLTI:
             )
         block = system
     else:
-        ref, fb = _path(controller, "reference_path"), _path(controller, "feedback_path")
+        ref = controller_path(controller, "reference_path")
+        fb = controller_path(controller, "feedback_path")
         if ref is fb:
             block = series(gain([[1.0, -1.0]]), ref)
         else:

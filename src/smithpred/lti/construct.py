@@ -6,6 +6,7 @@ from typing import Any
 
 import numpy as np
 
+from .._checks import nonnegative
 from ..errors import (
     DimensionMismatchError,
     InvalidParameterError,
@@ -175,12 +176,7 @@ def delay(tau: float) -> DelayLTI:
     >>> sp.delay(0.2).delays
     (0.2,)
     """
-    try:
-        t = float(tau)
-    except (TypeError, ValueError) as exc:
-        raise InvalidParameterError("tau", tau, "must be a real number >= 0") from exc
-    if not np.isfinite(t) or t < 0:
-        raise InvalidParameterError("tau", tau, "must be finite and >= 0")
+    t = nonnegative("tau", tau)
     if t == 0:
         return gain(1.0)
     z = np.zeros
