@@ -60,9 +60,8 @@ Two observations the thesis does not make:
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
-import control
 import numpy as np
 
 from .._checks import nonnegative as _nonnegative
@@ -81,6 +80,9 @@ from ..lti import (
     tf,
 )
 from .smith import moving_integral
+
+if TYPE_CHECKING:
+    import control
 
 __all__ = ["PositionDesign", "position_direct", "position_indirect", "position_loop"]
 
@@ -164,6 +166,8 @@ def _tf_polys(sys: control.TransferFunction) -> tuple[np.ndarray, np.ndarray]:
 
 def _velocity_loop_polys(velocity_design: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
     """``n``, ``d`` (monic), ``c_d`` (scaled alike) of ``P_p1 = C0/(s + C0)`` and ``Td_hat``."""
+    import control
+
     C0 = getattr(velocity_design, "C0", None)
     Td_hat = getattr(velocity_design, "Td_hat", None)
     if not isinstance(C0, control.TransferFunction) or Td_hat is None:
@@ -198,6 +202,8 @@ def _velocity_loop_polys(velocity_design: Any) -> tuple[np.ndarray, np.ndarray, 
 def _finish(approach: Approach, p: float, Td_hat: float, velocity_design: Any,
             n: np.ndarray, d: np.ndarray, C0p_num: np.ndarray, C0p_den: np.ndarray,
             q: float | None, outer_num: np.ndarray, inner: DelayLTI) -> PositionDesign:
+    import control
+
     C0p = control.tf(C0p_num, C0p_den)
     Cp = feedback(from_control(C0p), inner).with_names(("e_p",), ("r_v",))
     known = getattr(velocity_design, "closed_loop_poles", None)
