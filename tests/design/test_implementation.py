@@ -135,3 +135,21 @@ def test_table_2_1():
     assert t.rows[0].system_type == 1 and t.rows[3].system_type == 2
     text = t.to_markdown()
     assert "| 2.3.3 |" in text and "omega_d = 1.5" in text
+
+
+def test_pade_implementation_is_a_controller_for_the_loop_and_the_analysis():
+    # The rational Cv closes the same loop as the block built by hand from impl.Cv:
+    # y/r = P Cv/(1 + P Cv) and y/d = P/(1 + P Cv), evaluated independently below.
+    arm = sp.FlexibleArm.thesis()
+    cv = SmithPredictor(constant_sinusoid_rejection(1.0, 2.0, 3.0, 1.5, 0.2), 20.0,
+                        modes_hat=arm, eps=1e-3)
+    impl = pade_implementation(cv, order=2)
+    loop = sp.velocity_loop(arm, impl)
+    w = np.logspace(-2, 2, 60)
+    P = arm.transfer_function().frequency_response(w)
+    C = sp.from_control(impl.Cv).frequency_response(w)
+    assert np.allclose(loop["y", "r"].frequency_response(w), P * C / (1 + P * C), rtol=1e-9)
+    assert np.allclose(loop["y", "d"].frequency_response(w), P / (1 + P * C), rtol=1e-9)
+    G = sp.loop_gain(arm, impl)
+    assert np.allclose(G.frequency_response(w), P * C, rtol=1e-9)
+    assert sp.is_stable(loop)

@@ -39,7 +39,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..errors import IllConditionedError, InvalidParameterError, InvalidSystemError
-from ..lti import pade_coefficients, series, tf
+from ..lti import DelayLTI, from_control, gain, pade_coefficients, series, tf
 from .smith import SmithPredictor
 from .velocity import (
     constant_ramp_rejection,
@@ -113,6 +113,26 @@ class PadeImplementation:
     system_type: int
     low_frequency_gain: float
     sinusoid_poles: tuple[SinusoidPoleShift, ...] = field(default=())
+
+    @property
+    def system(self) -> DelayLTI:
+        """The rational controller as one block, inputs ("r", "y"), output ("u",): u = Cv (r − y).
+
+        With it (and the two paths) the implementation is a controller like
+        :class:`~smithpred.design.smith.SmithPredictor`: :func:`velocity_loop` and the analysis
+        functions accept it.
+        """
+        return series(gain([[1.0, -1.0]]), from_control(self.Cv)).with_names(("r", "y"), ("u",))
+
+    @property
+    def reference_path(self) -> DelayLTI:
+        """``Cv`` as a DelayLTI (one-degree-of-freedom: the same as the feedback path)."""
+        return from_control(self.Cv)
+
+    @property
+    def feedback_path(self) -> DelayLTI:
+        """``Cv`` as a DelayLTI."""
+        return from_control(self.Cv)
 
 
 def _taylor0(poly: np.ndarray, order: int) -> np.ndarray:

@@ -8,12 +8,9 @@ for the two Chapter 3 designs with their reference filters.
 
 from __future__ import annotations
 
-from types import SimpleNamespace
-
 import numpy as np
 
 from .. import design
-from ..lti import as_delay_lti
 from .compare import claim_row, fmt
 from .context import LABELS, ThesisContext
 from .plotting import COLORS, new_figure, style_axes
@@ -36,9 +33,7 @@ def build(ctx: ThesisContext) -> Item:
     results: dict[str, dict[str, float]] = {}
     for ax, ax_diff, i in zip(axes[0], axes[1], DESIGNS, strict=True):
         impl = design.pade_implementation(ctx.controllers[i], order=2)
-        cv = as_delay_lti(impl.Cv)
-        rational = SimpleNamespace(reference_path=cv, feedback_path=cv)
-        loop = design.velocity_loop(ctx.arm, rational, H=ctx.reference_filter(i))
+        loop = design.velocity_loop(ctx.arm, impl, H=ctx.reference_filter(i))
         y_pade = np.asarray(ctx.step(loop, t, input="r").y)[0]
         y_exact = np.asarray(ctx.setpoint[i].y)[0]
         dev = float(np.max(np.abs(y_pade - y_exact)))
