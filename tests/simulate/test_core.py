@@ -94,6 +94,22 @@ def test_callable_input_matches_samples():
     np.testing.assert_allclose(a.y, b.y, rtol=0, atol=1e-14)
 
 
+def test_scalar_only_and_vectorised_callables_agree():
+    # a callable that only takes scalars (math.sin, an if) is called point by point, a vectorised
+    # one once; both give the sampled input's response
+    import math
+
+    G = sp.tf([1.0], [1.0, 0.5]) * sp.delay(0.25)
+    t = np.linspace(0.0, 3.0, 31)
+    scalar_only = sp.simulate(G, t, lambda s: math.sin(2.0 * s) if s > 0.5 else 0.0)
+    vectorised = sp.simulate(G, t, lambda s: np.where(s > 0.5, np.sin(2.0 * s), 0.0))
+    np.testing.assert_allclose(scalar_only.y, vectorised.y, rtol=0, atol=1e-14)
+    two = sp.hstack([G, sp.tf([2.0], [1.0, 1.0])])
+    stacked = sp.simulate(two, t, lambda s: np.vstack([np.ones_like(s), 0.5 * s]))
+    arrays = sp.simulate(two, t, np.vstack([np.ones_like(t), 0.5 * t]))
+    np.testing.assert_allclose(stacked.y, arrays.y, rtol=0, atol=1e-12)
+
+
 def test_pure_delay_step_jumps_at_the_delay():
     t = np.linspace(0.0, 2.0, 9)
     r = sp.step_response(sp.delay(0.5), t)

@@ -143,8 +143,23 @@ def _input_on_grid(u: Any, sys: DelayLTI, t: np.ndarray, tg: np.ndarray) -> tupl
     return arr, ug
 
 
+def _call_vectorised(u: Callable, times: np.ndarray, nu: int) -> np.ndarray | None:
+    """``u(times)`` as ``(len(times), nu)`` when the callable accepts an array, else None."""
+    try:
+        out = np.asarray(u(times), dtype=float)
+    except (TypeError, ValueError):
+        return None
+    if nu == 1 and out.shape == times.shape:
+        return out[:, None]
+    if out.shape == (nu, times.size):
+        return out.T
+    return None
+
+
 def _call_input(u: Callable, times: np.ndarray, nu: int) -> np.ndarray:
-    vals = np.array([np.atleast_1d(np.asarray(u(float(s)), dtype=float)) for s in times])
+    vals = _call_vectorised(u, times, nu)
+    if vals is None:
+        vals = np.array([np.atleast_1d(np.asarray(u(float(s)), dtype=float)) for s in times])
     if vals.ndim != 2 or vals.shape[1] != nu:
         raise DimensionMismatchError(
             f"the input callable must return {nu} value(s) per time; got shape {vals.shape[1:]}"
@@ -206,8 +221,10 @@ def simulate(sys: Any, t: Any, u: Any = None, *, tol: float = DEFAULT_TOL,
     u : array_like or callable, optional
         ``(nu, len(t))`` samples (``(len(t),)`` for one input), linear between samples;
         ``u[:, 0]`` is applied from t = 0 on (a jump from rest is exact). A callable
-        ``u(t) -> (nu,)`` is sampled at the internal grid points and taken linear in between.
-        Zero when omitted.
+        ``u(t) -> (nu,)`` is sampled at the internal grid points and taken linear in between;
+        it is first called once with the array of grid times (``u(t_array)`` returning
+        ``(len,)`` for one input or ``(nu, len)``), and point by point only if that raises
+        ``TypeError``/``ValueError`` or returns another shape. Zero when omitted.
     tol : float
         Target relative interpolation error of the delayed signals (chooses the internal step).
     max_step : float, optional
