@@ -199,3 +199,14 @@ def test_bad_loop_input():
 @dataclass(frozen=True)
 class TwoDofSystem:
     system: object
+
+
+def test_velocity_loop_takes_a_plain_siso_controller_acting_on_the_error():
+    # a bare Cv (no controller attributes) closes the same loop as the SmithPredictor object
+    c = SmithPredictor(constant_rejection(1.0, 0.2), 20.0)
+    w = np.logspace(-2, 2, 40)
+    from_object = velocity_loop(ARM, c).frequency_response(w)
+    from_system = velocity_loop(ARM, c.Cv).frequency_response(w)
+    np.testing.assert_allclose(from_system, from_object, rtol=1e-10, atol=1e-14)
+    with pytest.raises(InvalidSystemError, match="SISO"):
+        velocity_loop(ARM, np.eye(2))

@@ -17,10 +17,9 @@ from typing import Any
 
 import numpy as np
 
-from ..design.smith import controller_path
-from ..errors import InvalidParameterError, InvalidSystemError
-from ..lti import DelayLTI, as_delay_lti, feedback, series
-from ..plant import FlexibleArm
+from ..design.smith import controller_path, plant_system
+from ..errors import InvalidParameterError
+from ..lti import DelayLTI, feedback, series
 
 __all__ = [
     "complementary_sensitivity",
@@ -30,14 +29,6 @@ __all__ = [
     "loop_gain",
     "plant_system",
 ]
-
-
-def plant_system(plant: Any) -> DelayLTI:
-    """The plant as a SISO DelayLTI (a FlexibleArm gives its transfer function (2.2))."""
-    p = plant.transfer_function() if isinstance(plant, FlexibleArm) else as_delay_lti(plant)
-    if not p.is_siso:
-        raise InvalidSystemError(f"the plant must be SISO (torque -> velocity); shape {p.shape}")
-    return p
 
 
 def feedback_path(controller: Any) -> DelayLTI:

@@ -75,11 +75,10 @@ from ..lti import (
     feedback,
     from_control,
     gain,
-    hstack,
     series,
     tf,
 )
-from .smith import moving_integral
+from .smith import controller_block, moving_integral, plant_system
 
 if TYPE_CHECKING:
     import control
@@ -323,36 +322,6 @@ def position_indirect(velocity_design: Any, p: float,
                    outer_num, inner)
 
 
-def _plant_system(plant: Any) -> DelayLTI:
-    transfer_function = getattr(plant, "transfer_function", None)
-    sys = transfer_function() if callable(transfer_function) else as_delay_lti(plant)
-    if not sys.is_siso:
-        raise InvalidParameterError("plant", plant, "must be SISO (torque to velocity)")
-    return sys
-
-
-def _controller_system(controller: Any) -> DelayLTI:
-    """The controller as one block, inputs ``(r, y)``, output ``u`` (states shared)."""
-    system = getattr(controller, "system", None)
-    if isinstance(system, DelayLTI):
-        return system
-    Cv = getattr(controller, "Cv", None)
-    if isinstance(Cv, DelayLTI):
-        return series(gain([[1.0, -1.0]]), Cv)
-    if hasattr(controller, "reference_path") and hasattr(controller, "feedback_path"):
-        return hstack([controller.reference_path, -controller.feedback_path])
-    try:
-        C = as_delay_lti(controller)
-    except InvalidSystemError as exc:
-        raise InvalidSystemError(
-            "velocity_controller must be a smithpred controller (SmithPredictor, "
-            f"MatausekMicic) or a SISO system acting on r − y; got {type(controller).__name__}"
-        ) from exc
-    if not C.is_siso:
-        raise InvalidParameterError("velocity_controller", controller, "must be SISO")
-    return series(gain([[1.0, -1.0]]), C)
-
-
 def position_loop(plant: Any, velocity_controller: Any, position_design: PositionDesign,
                   H: Any = None) -> DelayLTI:
     """The hierarchical position loop of Fig. 2.5 with the real plant (MATH.md §6).
@@ -401,12 +370,8 @@ def position_loop(plant: Any, velocity_controller: Any, position_design: Positio
             "position_design must be a PositionDesign (from position_direct or "
             f"position_indirect); got {type(position_design).__name__}"
         )
-    P = _plant_system(plant)
-    C = _controller_system(velocity_controller)
-    if C.shape != (1, 2):
-        raise InvalidParameterError(
-            "velocity_controller", velocity_controller, "its system must map (r, y) to u"
-        )
+    P = plant_system(plant)
+    C = controller_block(velocity_controller)
     Hs = gain(1.0) if H is None else as_delay_lti(H)
     if not Hs.is_siso:
         raise InvalidParameterError("H", H, "must be SISO")

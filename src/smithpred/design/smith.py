@@ -41,7 +41,8 @@ if TYPE_CHECKING:  # python-control is imported lazily (it takes seconds to impo
     import control
 
 __all__ = [
-    "VelocityController", "SmithPredictor", "moving_integral", "controller_block", "velocity_loop",
+    "VelocityController", "SmithPredictor", "moving_integral", "controller_block", "plant_system",
+    "velocity_loop",
 ]
 
 
@@ -209,7 +210,8 @@ class SmithPredictor:
         return self.Cv
 
 
-def _plant(plant: Any) -> DelayLTI:
+def plant_system(plant: Any) -> DelayLTI:
+    """The plant as a SISO DelayLTI (a FlexibleArm gives its transfer function (2.2))."""
     if isinstance(plant, FlexibleArm):
         return plant.transfer_function()
     p = as_delay_lti(plant)
@@ -237,7 +239,8 @@ def controller_block(controller: Any) -> DelayLTI:
     """The controller as one block u = C(r, y): inputs ("r", "y"), output ("u",).
 
     ``controller.system`` when present (shared states); else one copy of C acting on r − y when
-    ``reference_path is feedback_path``; else ``[reference_path, −feedback_path]`` side by side.
+    ``reference_path is feedback_path``; else ``[reference_path, −feedback_path]`` side by side;
+    a plain SISO system (no controller attributes) acts on r − y.
     """
     system = getattr(controller, "system", None)
     if isinstance(system, DelayLTI):
@@ -246,6 +249,18 @@ def controller_block(controller: Any) -> DelayLTI:
                 f"controller.system must have inputs (r, y) and one output u; shape {system.shape}"
             )
         block = system
+    elif not (hasattr(controller, "reference_path") or hasattr(controller, "feedback_path")):
+        try:
+            C = as_delay_lti(controller)
+        except InvalidSystemError as exc:
+            raise InvalidSystemError(
+                f"the controller ({type(controller).__name__}) has no 'reference_path'; a "
+                "velocity controller exposes system (inputs r, y; output u) or reference_path "
+                "and feedback_path, or is a SISO system acting on r − y"
+            ) from exc
+        if not C.is_siso:
+            raise InvalidSystemError(f"a controller given as a system must be SISO; {C.shape}")
+        block = series(gain([[1.0, -1.0]]), C)
     else:
         ref = controller_path(controller, "reference_path")
         fb = controller_path(controller, "feedback_path")
@@ -287,7 +302,7 @@ def velocity_loop(plant: Any, controller: Any, H: Any = None) -> DelayLTI:
     >>> bool(abs(loop["y", "r"].evaluate(s) - (2.2*s + 1)/(s + 1)**2*np.exp(-0.2*s)) < 1e-12)
     True
     """
-    P = _plant(plant).with_names(["u_p"], ["y"])
+    P = plant_system(plant).with_names(["u_p"], ["y"])
     Hs = gain(1.0) if H is None else as_delay_lti(H)
     if not Hs.is_siso:
         raise InvalidSystemError(f"the reference filter H must be SISO; shape {Hs.shape}")
