@@ -5,9 +5,10 @@ The method of Taşdelen (Bilkent, 2013), with exact time delays: see README.md.
 
 from importlib.metadata import PackageNotFoundError, version
 
-from . import analysis, design, errors
+from . import analysis, design, errors, limits
 from .analysis import *  # noqa: F403
 from .design import SmithPredictor, position_loop, reference_filter, velocity_loop
+from .limits import Limits
 from .lti import (
     DelayLTI,
     append,
@@ -46,6 +47,7 @@ except PackageNotFoundError:  # pragma: no cover - running from a source tree
 __all__ = [
     "DelayLTI",
     "FlexibleArm",
+    "Limits",
     "SmithPredictor",
     "StepInfo",
     "TimeResponse",
@@ -61,6 +63,7 @@ __all__ = [
     "gain",
     "hstack",
     "iae",
+    "limits",
     "impulse_response",
     "invert",
     "ise",

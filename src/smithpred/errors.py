@@ -17,6 +17,7 @@ __all__ = [
     "IllConditionedError",
     "UnsupportedOperationError",
     "InvalidSystemError",
+    "WorkLimitError",
     "ModellingAssumptionWarning",
 ]
 
@@ -68,6 +69,41 @@ class UnsupportedOperationError(SmithPredError, TypeError):
 
 class InvalidSystemError(SmithPredError, TypeError):
     """An argument that should be a system (or a scalar/matrix gain) is not one."""
+
+
+class WorkLimitError(SmithPredError, ValueError):
+    """A computation would exceed a work or memory limit (see :class:`smithpred.Limits`).
+
+    Raised *before* anything is allocated or computed. The message names the parameter that
+    drives the cost, the estimate, the limit and what to change.
+
+    Parameters
+    ----------
+    name : str
+        The parameter (or arm-file key) whose value drives the cost.
+    value : object
+        That parameter's value.
+    estimate : float
+        The estimated work (or memory), in ``unit``.
+    limit : float
+        The limit it exceeds, in ``unit``.
+    unit : str
+        What is counted (e.g. ``"internal steps"``, ``"bytes"``, ``"plants"``).
+    hint : str, optional
+        What to change to stay within the limit.
+    """
+
+    def __init__(self, name: str, value: Any, estimate: float, limit: float, unit: str,
+                 hint: str = "") -> None:
+        self.name = name
+        self.value = value
+        self.estimate = estimate
+        self.limit = limit
+        self.unit = unit
+        self.hint = hint
+        text = (f"{name} = {_short(value)}: would need about {estimate:.3g} {unit}, above the "
+                f"limit of {limit:.3g} {unit} (smithpred.Limits)")
+        super().__init__(text + (f"; {hint}" if hint else ""))
 
 
 class ModellingAssumptionWarning(UserWarning):
