@@ -6,13 +6,10 @@ Only formatting and drawing: the numbers come from :mod:`smithpred.analysis` res
 from __future__ import annotations
 
 import math
-from concurrent.futures import Future
 from pathlib import Path
 from typing import Any, TextIO
 
 import numpy as np
-
-from .armfile import number_json
 
 
 class Progress:
@@ -33,72 +30,6 @@ class Progress:
             self.stream.flush()
 
         return update
-
-
-class ProgressExecutor:
-    """A ``concurrent.futures``-style executor that runs each submitted chunk at once, in the
-    calling process, and advances a progress bar: the library's sweeps take any executor, so
-    this reports their progress without changing them."""
-
-    def __init__(self, update, total: int) -> None:
-        self.update = update
-        self.total = total
-        self.done = 0
-
-    def submit(self, func, *args: Any, **kwargs: Any) -> Future:
-        future: Future = Future()
-        try:
-            future.set_result(func(*args, **kwargs))
-        except BaseException as exc:  # handed back through Future.result(), as executors do
-            future.set_exception(exc)
-        self.done += 1
-        self.update(self.done, self.total)
-        return future
-
-
-def margins_json(m: Any) -> dict[str, Any]:
-    """The scalar margins of a :class:`smithpred.analysis.Margins` (None where absent)."""
-    keys = ("gain_margin_lower", "gain_margin_lower_frequency", "gain_margin_upper",
-            "gain_margin_upper_frequency", "phase_margin_deg", "crossover_frequency",
-            "delay_margin_s", "vector_margin", "vector_margin_frequency")
-    out: dict[str, Any] = {"stable": bool(m.stable)}
-    out |= {k: number_json(getattr(m, k)) for k in keys}
-    out["crossovers"] = [
-        {"frequency": c.frequency, "phase_margin_deg": c.phase_margin_deg,
-         "delay_margin_s": number_json(c.delay_margin_s)} for c in m.crossovers
-    ]
-    return out
-
-
-def vm_map_json(vm: Any) -> dict[str, Any]:
-    stable = np.asarray(vm.stable, dtype=bool)
-    values = np.asarray(vm.vm, dtype=float)
-    return {
-        "K": [float(k) for k in vm.K],
-        "Td": [float(t) for t in vm.Td],
-        "vm": [[number_json(v) if s else None for v, s in zip(row, srow, strict=True)]
-               for row, srow in zip(values, stable, strict=True)],
-        "points": int(stable.size),
-        "stable_points": int(stable.sum()),
-    }
-
-
-def robustness_json(family: Any, rob: Any) -> dict[str, Any]:
-    """Counts and the worst member of a :class:`smithpred.analysis.RobustStability`."""
-    stable = np.asarray(rob.stable, dtype=bool)
-    peak = np.asarray(rob.peak, dtype=float)
-    worst = int(np.argmax(peak))
-    return {
-        "members": int(stable.size),
-        "parameters": list(family.names),
-        "stable": int(stable.sum()),
-        "small_gain": int(np.asarray(rob.small_gain, dtype=bool).sum()),
-        "all_stable": bool(rob.all_stable),
-        "robustly_stable_by_3_6": bool(rob.robustly_stable),
-        "worst_peak": number_json(peak[worst]),
-        "worst_member": rob.labels[worst],
-        "unstable_members": [label for label, s in zip(rob.labels, stable, strict=True) if not s],
-    }
 
 
 def write_tables(out: Path, result: dict[str, Any], setup: Any) -> None:

@@ -22,15 +22,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
-from .analysis_output import (
-    Progress,
-    ProgressExecutor,
-    margins_json,
-    write_figures,
-    write_tables,
-)
+from ..config.analysis_report import analyse, analysis_report
+from .analysis_output import Progress, write_figures, write_tables
 from .armfile import add_file_argument, check_out, load_setup, prepare_out, print_json
 
 
@@ -47,75 +40,6 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="output directory (created; existing files are overwritten)")
     p.add_argument("--json", action="store_true", help="print the results as JSON")
     p.set_defaults(func=run)
-
-
-def analyse(setup: Any, progress: Progress) -> dict[str, Any]:
-    """Every result of the command (nothing written); arrays stay numpy arrays."""
-    from .. import analysis as an
-
-    cfg = setup.config
-    omega = np.asarray(cfg.analysis.frequencies)
-    loops = {"true": setup.true_plant}
-    if cfg.true_plant != cfg.plant:
-        loops["model"] = setup.model
-    result: dict[str, Any] = {"file": cfg.source, "margins": {}, "nyquist": {}}
-    for label, plant in loops.items():
-        G = an.loop_gain(plant, setup.controller)
-        result["margins"][label] = an.margins(G)
-        result["nyquist"][label] = an.nyquist_data(G, omega=omega)
-    result["disturbance"] = {
-        "omega": omega,
-        "magnitude": an.disturbance_magnitude(setup.true_plant, setup.controller, omega),
-    }
-    if cfg.analysis.vm_map_K is not None:
-        result["vm_map"] = _vm_map(setup, progress)
-    result["robustness"] = {
-        family: _robustness(setup, family, omega, progress) for family in cfg.analysis.families
-    }
-    return result
-
-
-def _vm_map(setup: Any, progress: Progress) -> Any:
-    from ..analysis import vector_margin_map
-
-    K = np.asarray(setup.config.analysis.vm_map_K)
-    Td = np.asarray(setup.config.analysis.vm_map_Td)
-    chunks = min(Td.size, 20)
-    executor = ProgressExecutor(progress.callback("VM map"), chunks)
-    return vector_margin_map(setup.controller, setup.true_plant, K=K, Td=Td, executor=executor,
-                                chunks=chunks)
-
-
-def _family_members(setup: Any, family: str) -> Any:
-    """The family built by :mod:`smithpred.analysis` from [plant.uncertainty]."""
-    from .. import analysis as an
-    from ..config import ConfigError, Issue
-    from ..errors import SmithPredError
-
-    cfg = setup.config
-    values = set(cfg.uncertainty.relative.values())
-    rel = values.pop() if len(values) == 1 else dict(cfg.uncertainty.relative)
-    try:
-        if family == "one_at_a_time":
-            return an.one_at_a_time(setup.model, rel=rel)
-        if family == "corners":
-            return an.corners(setup.model, rel=rel)
-        return an.monte_carlo(setup.model, rel=rel, n=cfg.analysis.monte_carlo_n,
-                              seed=cfg.analysis.seed)
-    except SmithPredError as exc:
-        raise ConfigError(cfg.source, [Issue("plant.uncertainty", f"{family}: {exc}")]) from None
-
-
-def _robustness(setup: Any, family: str, omega: np.ndarray, progress: Progress) -> Any:
-    """The family and its :class:`smithpred.analysis.RobustStability` verdicts."""
-    from .. import analysis as an
-
-    members = _family_members(setup, family)
-    chunks = min(len(members), 20)
-    executor = ProgressExecutor(progress.callback(family), chunks)
-    verdicts = an.robust_stability(setup.controller, setup.model, members, omega=omega,
-                                   executor=executor, chunks=chunks)
-    return members, verdicts
 
 
 def _print(summary: dict[str, Any]) -> None:
@@ -165,9 +89,8 @@ def run(args: argparse.Namespace) -> int:
         print(problem, file=sys.stderr)
         return 2
     setup = load_setup(args)
-    progress = Progress(sys.stderr)
-    result = analyse(setup, progress)
-    summary = _summary(result)
+    result = analyse(setup, Progress(sys.stderr).callback)
+    summary = analysis_report(result)
     out = prepare_out(args.out)
     write_tables(out, result, setup)
     write_figures(out, result, setup)
@@ -178,18 +101,3 @@ def run(args: argparse.Namespace) -> int:
         _print(summary)
         print(f"wrote analysis.json, tables and figures to {out}")
     return 0
-
-
-def _summary(result: dict[str, Any]) -> dict[str, Any]:
-    from .analysis_output import robustness_json, vm_map_json
-
-    summary: dict[str, Any] = {
-        "file": result["file"],
-        "margins": {label: margins_json(m) for label, m in result["margins"].items()},
-    }
-    if "vm_map" in result:
-        summary["vm_map"] = vm_map_json(result["vm_map"])
-    summary["robustness"] = {
-        f: robustness_json(*pair) for f, pair in result["robustness"].items()
-    }
-    return summary

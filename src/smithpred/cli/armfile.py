@@ -17,7 +17,13 @@ from typing import Any
 import numpy as np
 
 from ..config.build import ArmSetup, build
+from ..config.jsonout import complex_json, number_json, tf_json, tf_polys
 from ..config.parse import load_config
+
+__all__ = [
+    "add_file_argument", "check_out", "complex_json", "load_setup", "number_json", "poly_str",
+    "prepare_out", "print_json", "roots_str", "tf_json", "tf_polys",
+]
 
 
 def add_file_argument(parser: argparse.ArgumentParser) -> None:
@@ -62,16 +68,6 @@ def poly_str(coefficients: Iterable[float], var: str = "s") -> str:
     return text + "".join(f" {sign} {body}" for sign, body in terms[1:])
 
 
-def tf_polys(sys_tf: Any) -> tuple[np.ndarray, np.ndarray]:
-    """Numerator and denominator (descending) of a SISO ``control.TransferFunction``."""
-    return (np.asarray(sys_tf.num[0][0], dtype=float), np.asarray(sys_tf.den[0][0], dtype=float))
-
-
-def tf_json(sys_tf: Any) -> dict[str, list[float]]:
-    num, den = tf_polys(sys_tf)
-    return {"num": [float(x) for x in num], "den": [float(x) for x in den]}
-
-
 def roots_str(roots: Iterable[complex]) -> str:
     """Roots as text, a conjugate pair once with ±, repeated roots counted.
 
@@ -96,18 +92,6 @@ def roots_str(roots: Iterable[complex]) -> str:
         k = out.count(text)
         counted.append(text if k == 1 else f"{text} (x{k})")
     return ", ".join(counted) if counted else "none"
-
-
-def complex_json(values: Iterable[complex]) -> list[dict[str, float]]:
-    return [{"re": float(np.real(v)), "im": float(np.imag(v))} for v in values]
-
-
-def number_json(value: Any) -> float | None:
-    """A float for JSON (None for NaN/inf, which JSON cannot hold)."""
-    if value is None:
-        return None
-    x = float(value)
-    return x if np.isfinite(x) else None
 
 
 def print_json(data: Any) -> None:

@@ -10,24 +10,8 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from .armfile import (
-    add_file_argument,
-    complex_json,
-    load_setup,
-    number_json,
-    poly_str,
-    print_json,
-    roots_str,
-    tf_json,
-)
-
-_SECTIONS = {
-    "constant": "2.3.1",
-    "constant_ramp": "2.3.2",
-    "constant_sinusoid": "2.3.3",
-    "constant_ramp_sinusoid": "2.3.4",
-    "general": "general internal-model design",
-}
+from ..config.design_report import design_report
+from .armfile import add_file_argument, load_setup, poly_str, print_json, roots_str
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -40,80 +24,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_file_argument(p)
     p.add_argument("--json", action="store_true", help="print machine-readable JSON instead")
     p.set_defaults(func=run)
-
-
-def _design_parameters(spec: Any) -> dict[str, Any]:
-    if spec.kind == "general":
-        return {
-            "a": spec.a,
-            "system_type": spec.system_type,
-            "sinusoids": [{"omega": s.omega, "multiplicity": s.multiplicity}
-                          for s in spec.sinusoids],
-            "free_poles": complex_json(spec.all_free_poles()),
-        }
-    names = {"constant": ("a",), "constant_ramp": ("a", "e"),
-             "constant_sinusoid": ("a", "e", "f", "omega_d"),
-             "constant_ramp_sinusoid": ("a", "e", "f", "n", "omega_d")}[spec.kind]
-    return {name: getattr(spec, name) for name in names}
-
-
-def report(setup: Any) -> dict[str, Any]:
-    """Everything the command prints, as a JSON-ready dict."""
-    from ..design import pade_implementation
-
-    cfg = setup.config
-    d = setup.design
-    c = setup.controller
-    pade = pade_implementation(c, order=cfg.controller.pade_order)
-    residuals = d.verify()
-    r0 = cfg.controller.R0_hat
-    return {
-        "file": cfg.source,
-        "design": {
-            "kind": cfg.design.kind,
-            "section": _SECTIONS[cfg.design.kind],
-            "parameters": _design_parameters(cfg.design),
-            "Td_hat": d.Td_hat,
-            "coefficients": {k: float(v) for k, v in d.coefficients.items()},
-            "Q": tf_json(d.Q),
-            "C0": tf_json(d.C0),
-            "T0": {"num": [float(x) for x in d.T0_numerator],
-                   "den": [float(x) for x in d.T0_denominator], "delay": d.Td_hat},
-            "closed_loop_poles": complex_json(d.closed_loop_poles),
-            "T0_real_zeros": [float(z) for z in d.T0_real_zeros],
-            "interpolation_residual_max_relative": number_json(residuals.max_relative),
-            "condition_number": number_json(d.condition_number),
-        },
-        "controller": {
-            "K_hat": c.K_hat,
-            "Td_hat": c.Td_hat,
-            "eps": c.eps if r0 is not None else None,
-            "R0_hat": None if r0 is None else {
-                "omega0": r0.omega0, "zeta0": r0.zeta0,
-                "modes": [vars(m) for m in r0.modes],
-            },
-            "Cv_states": c.Cv.nstates,
-            "Cv_delays": list(c.Cv.delays),
-        },
-        "filter": {"omega_h": setup.omega_h},
-        "pade": _pade_json(pade),
-    }
-
-
-def _pade_json(pade: Any) -> dict[str, Any]:
-    return {
-        "order": pade.order,
-        "Cv1": tf_json(pade.Cv1),
-        "Cv1_poles": complex_json(pade.Cv1.poles()),
-        "Cv_states": int(pade.Cv.nstates),
-        "static_gain_compensation": number_json(pade.K1p),
-        "compensated": bool(pade.compensated),
-        "system_type": int(pade.system_type),
-        "sinusoid_poles": [
-            {"omega": p.omega, "pole": complex_json([p.pole])[0], "shift": p.shift}
-            for p in pade.sinusoid_poles
-        ],
-    }
 
 
 def _print(rep: dict[str, Any]) -> None:
@@ -174,7 +84,7 @@ def _print(rep: dict[str, Any]) -> None:
 
 def run(args: argparse.Namespace) -> int:
     setup = load_setup(args)
-    rep = report(setup)
+    rep = design_report(setup)
     if args.json:
         print_json(rep)
     else:

@@ -12,13 +12,12 @@ from __future__ import annotations
 
 import argparse
 import sys
-from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
-from .armfile import add_file_argument, check_out, load_setup, number_json, prepare_out, print_json
+from ..config.simulation_report import RunResult, simulate_runs, simulation_report
+from .armfile import add_file_argument, check_out, load_setup, prepare_out, print_json
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -33,78 +32,6 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="output directory (created; existing files are overwritten)")
     p.add_argument("--json", action="store_true", help="print the metrics as JSON")
     p.set_defaults(func=run)
-
-
-@dataclass(frozen=True)
-class RunResult:
-    """One simulated run: samples of r, d, y, u and its metrics."""
-
-    name: str
-    t: np.ndarray
-    r: np.ndarray
-    d: np.ndarray
-    y: np.ndarray
-    u: np.ndarray
-    metrics: dict[str, Any]
-
-
-def signal_samples(spec: Any, t: np.ndarray | float) -> np.ndarray:
-    """Samples of a [simulation.runs] signal at the times ``t`` (zeros when absent)."""
-    t = np.asarray(t, dtype=float)
-    if spec is None:
-        return np.zeros_like(t)
-    on = t >= spec.start
-    tau = np.where(on, t - spec.start, 0.0)
-    if spec.kind == "step":
-        shape = np.ones_like(t)
-    elif spec.kind == "ramp":
-        shape = tau
-    else:
-        shape = np.sin(spec.omega * tau)
-    return np.where(on, spec.amplitude * shape, 0.0)
-
-
-def _metrics(run: Any, t: np.ndarray, r: np.ndarray, y: np.ndarray, u: np.ndarray) -> dict:
-    from ..simulate import iae, step_info
-
-    out: dict[str, Any] = {}
-    ref = run.reference
-    if ref is not None and ref.kind == "step" and run.load is None and ref.amplitude != 0:
-        on = t >= ref.start
-        info = step_info(t[on] - ref.start, y[on] / ref.amplitude, steady_state=1.0)
-        out |= {
-            "settling_time_2pct": number_json(info.settling_time),
-            "rise_time": number_json(info.rise_time),
-            "overshoot_pct": number_json(info.overshoot_pct),
-            "peak": number_json(info.peak * ref.amplitude),
-            "peak_time": number_json(info.peak_time + ref.start),
-        }
-    else:
-        tail = t >= t[-1] - 0.1 * (t[-1] - t[0])
-        out |= {
-            "peak_abs_error": float(np.max(np.abs(r - y))),
-            "final_abs_error": float(np.max(np.abs((r - y)[tail]))),
-        }
-    return out | {"iae": float(iae(t, r - y)), "peak_abs_torque": float(np.max(np.abs(u)))}
-
-
-def simulate_runs(setup: Any) -> list[RunResult]:
-    """Simulate every run of ``setup.config.simulation`` (nothing written)."""
-    from ..design import velocity_loop
-    from ..simulate import simulate
-
-    sim = setup.config.simulation
-    loop = velocity_loop(setup.true_plant, setup.controller, H=setup.H)
-    n = int(round(sim.horizon / sim.dt))
-    t = np.linspace(0.0, n * sim.dt, n + 1)
-    results = []
-    for run in sim.runs:
-        r = signal_samples(run.reference, t)
-        d = signal_samples(run.load, t)
-        resp = simulate(loop, t, np.vstack([r, d]))
-        y, u = np.asarray(resp.y)[0], np.asarray(resp.y)[1]
-        results.append(RunResult(run.name, t, r, d, y, u, _metrics(run, t, r, y, u)))
-    return results
 
 
 def write_run(out: Path, res: RunResult, title: str) -> None:
@@ -169,8 +96,7 @@ def run(args: argparse.Namespace) -> int:
     for res in results:
         write_run(out, res, str(args.file))
     if args.json:
-        print_json({"file": str(args.file), "out": str(out),
-                    "runs": {res.name: res.metrics for res in results}})
+        print_json(simulation_report(setup, results, out=str(out)))
     else:
         _print(results)
         print(f"wrote {', '.join(f'{r.name}.csv/.png' for r in results)} to {out}")
