@@ -2,6 +2,7 @@
 analysis, validated into frozen dataclasses (``smithpred init|design|simulate|analyze``)."""
 
 from .build import ArmSetup, build, build_arm
+from .document import arm_toml, parse_document
 from .example import EXAMPLE_TOML
 from .parse import load_config, parse_config
 from .reader import ConfigError, Issue
@@ -39,8 +40,10 @@ __all__ = [
     "SimulationSpec",
     "SinusoidSpec",
     "UncertaintySpec",
+    "arm_toml",
     "build",
     "build_arm",
     "load_config",
     "parse_config",
+    "parse_document",
 ]
