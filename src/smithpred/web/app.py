@@ -1,0 +1,275 @@
+"""The designer's web application: the page, its assets and the JSON API under ``/api``.
+
+Every answer about an arm comes from the code path of the CLI: the posted arm document is
+written as TOML and validated exactly as a file (:func:`smithpred.config.parse_document`), built
+(:func:`smithpred.config.build`) and reported by the CLI's own builders, so ``/api/design``,
+``/api/simulate`` and ``/api/analyze`` return what ``smithpred design|simulate|analyze --json``
+print for the downloaded ``arm.toml``. A bad document is HTTP 422 with the CLI's path-named
+messages; a request body over :data:`MAX_BODY_BYTES` is 413. The computations are bounded by
+the arm file's own limits (grid sizes, horizons) and run at most :data:`WORKERS` at a time.
+
+The server reads no file but its fixed assets (the page, and ``plotly.min.js`` from the
+``plotly`` package) and the arm file it was started with (read once, by the caller); it writes
+none, runs no shell and evaluates no input.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import queue
+import threading
+from collections.abc import Callable, Iterator
+from pathlib import Path
+from typing import Any
+
+import anyio
+from fastapi import FastAPI, Request
+from fastapi.responses import (
+    FileResponse,
+    JSONResponse,
+    PlainTextResponse,
+    Response,
+    StreamingResponse,
+)
+
+from ..config import ArmSetup, ConfigError, Issue, arm_toml, build, parse_document
+from ..config.analysis_report import analyse, analysis_report
+from ..config.design_report import design_report
+from ..config.simulation_report import simulate_runs, simulation_report
+from ..errors import SmithPredError
+from .live import live_report
+
+__all__ = ["MAX_BODY_BYTES", "SOURCE", "WORKERS", "create_app"]
+
+#: Largest request body accepted (bytes).
+MAX_BODY_BYTES = 256 * 1024
+#: Computations run at once (the others wait their turn).
+WORKERS = 2
+#: The name an API document goes by in answers: the file name its download gets.
+SOURCE = "arm.toml"
+
+_STATIC = Path(__file__).with_name("static")
+_ASSETS = {"app.js": "text/javascript", "style.css": "text/css"}
+
+
+class _BadRequest(Exception):
+    def __init__(self, status: int, issues: list[Issue]) -> None:
+        super().__init__(status)
+        self.status = status
+        self.issues = issues
+
+
+def _plotly_js() -> Path:
+    spec = importlib.util.find_spec("plotly")
+    if spec is None or spec.origin is None:
+        raise ModuleNotFoundError("plotly (install smithpred[web])")
+    return Path(spec.origin).with_name("package_data") / "plotly.min.js"
+
+
+def _issues_json(issues: list[Issue] | tuple[Issue, ...]) -> list[dict[str, Any]]:
+    return [{"path": i.path, "message": i.message, "value": i.value, "text": str(i)}
+            for i in issues]
+
+
+def _error(status: int, issues: list[Issue] | tuple[Issue, ...]) -> JSONResponse:
+    return JSONResponse({"error": "invalid arm document" if status == 422 else "bad request",
+                         "issues": _issues_json(issues)}, status_code=status)
+
+
+async def _document(request: Request) -> Any:
+    """The ``arm`` of a ``{"arm": {...}}`` body (size-limited, parsed without eval)."""
+    declared = request.headers.get("content-length")
+    if declared is not None and (not declared.isdigit() or int(declared) > MAX_BODY_BYTES):
+        raise _BadRequest(413, [Issue("", f"request body over {MAX_BODY_BYTES} bytes")])
+    body = bytearray()
+    async for chunk in request.stream():
+        body += chunk
+        if len(body) > MAX_BODY_BYTES:
+            raise _BadRequest(413, [Issue("", f"request body over {MAX_BODY_BYTES} bytes")])
+    try:
+        payload = json.loads(body)
+    except (ValueError, RecursionError):
+        raise _BadRequest(422, [Issue("", "the body is not valid JSON")]) from None
+    if not isinstance(payload, dict) or set(payload) != {"arm"}:
+        raise _BadRequest(422, [Issue("", 'the body must be {"arm": <arm document>}')])
+    return payload["arm"]
+
+
+def _setup(document: Any) -> ArmSetup:
+    return build(parse_document(document, SOURCE))
+
+
+def _computed(section: str, compute: Callable[[], Any]) -> Any:
+    """Run ``compute``; a library refusal (e.g. a work limit) becomes an issue of ``section``."""
+    try:
+        return compute()
+    except ConfigError:
+        raise
+    except SmithPredError as exc:
+        raise ConfigError(SOURCE, [Issue(section, str(exc))]) from None
+
+
+def _margins_only(document: Any) -> Any:
+    """The document without the VM map and the robustness families (the margins alone)."""
+    if not isinstance(document, dict) or not isinstance(document.get("analysis"), dict):
+        return document
+    analysis = {k: v for k, v in document["analysis"].items() if k not in ("vm_map", "robustness")}
+    return {**document, "analysis": analysis}
+
+
+def _design(document: Any) -> Any:
+    return design_report(_setup(document))
+
+
+def _simulate(document: Any) -> Any:
+    setup = _setup(document)
+    if not setup.config.simulation.runs:
+        raise ConfigError(SOURCE, [Issue("simulation.runs", "the document has no runs")])
+    return simulation_report(setup, _computed("simulation", lambda: simulate_runs(setup)))
+
+
+def _analyze(document: Any, progress: Any = None) -> Any:
+    setup = _setup(document)
+    return analysis_report(_computed("analysis", lambda: analyse(setup, progress)))
+
+
+def _live(document: Any) -> Any:
+    setup = _setup(document)
+    return _computed("simulation", lambda: live_report(setup))
+
+
+def create_app(document: Any) -> FastAPI:
+    """The application, starting the page at the arm document ``document``.
+
+    Parameters
+    ----------
+    document : dict
+        The arm document the page opens with (e.g. ``tomllib.loads`` of the arm file the
+        server was started with); validated here.
+
+    Raises
+    ------
+    ConfigError
+        If ``document`` is not a valid arm.
+
+    Examples
+    --------
+    >>> import tomllib
+    >>> from fastapi.testclient import TestClient
+    >>> from smithpred.config import EXAMPLE_TOML
+    >>> client = TestClient(create_app(tomllib.loads(EXAMPLE_TOML)))
+    >>> client.get("/api/health").json()["status"]
+    'ok'
+    """
+    from .. import __version__
+
+    parse_document(document, SOURCE)
+    app = FastAPI(title="smithpred designer", docs_url=None, redoc_url=None, openapi_url=None)
+    slots = threading.BoundedSemaphore(WORKERS)
+
+    def bounded(compute: Callable[[Any], Any], document: Any) -> Any:
+        with slots:
+            return compute(document)
+    plotly_js = _plotly_js()
+
+    async def answer(request: Request, compute: Callable[[Any], Any]) -> Response:
+        try:
+            document = await _document(request)
+            result = await anyio.to_thread.run_sync(bounded, compute, document)
+        except _BadRequest as exc:
+            return _error(exc.status, exc.issues)
+        except ConfigError as exc:
+            return _error(422, exc.issues)
+        return JSONResponse(result)
+
+    @app.get("/", include_in_schema=False)
+    def index() -> FileResponse:
+        return FileResponse(_STATIC / "index.html", media_type="text/html")
+
+    @app.get("/static/{name}", include_in_schema=False)
+    def asset(name: str) -> Response:
+        if name == "plotly.min.js":
+            return FileResponse(plotly_js, media_type="text/javascript")
+        if name not in _ASSETS:  # a fixed list: no path from a request reaches the disk
+            return PlainTextResponse("not found", status_code=404)
+        return FileResponse(_STATIC / name, media_type=_ASSETS[name])
+
+    @app.get("/api/health")
+    def health() -> dict[str, Any]:
+        return {"status": "ok", "version": __version__}
+
+    @app.get("/api/arm")
+    def start_document() -> dict[str, Any]:
+        return {"arm": document}
+
+    @app.post("/api/design")
+    async def design(request: Request) -> Response:
+        return await answer(request, _design)
+
+    @app.post("/api/simulate")
+    async def simulate(request: Request) -> Response:
+        return await answer(request, _simulate)
+
+    @app.post("/api/analyze")
+    async def analyze(request: Request) -> Response:
+        return await answer(request, _analyze)
+
+    @app.post("/api/margins")
+    async def margins(request: Request) -> Response:
+        return await answer(request, lambda doc: _analyze(_margins_only(doc)))
+
+    @app.post("/api/live")
+    async def live(request: Request) -> Response:
+        return await answer(request, _live)
+
+    @app.post("/api/arm.toml")
+    async def download(request: Request) -> Response:
+        try:
+            document = await _document(request)
+            parse_document(document, SOURCE)
+            text = arm_toml(document, SOURCE)
+        except _BadRequest as exc:
+            return _error(exc.status, exc.issues)
+        except ConfigError as exc:
+            return _error(422, exc.issues)
+        return PlainTextResponse(text, media_type="application/toml", headers={
+            "Content-Disposition": 'attachment; filename="arm.toml"'})
+
+    @app.post("/api/analyze/stream")
+    async def analyze_stream(request: Request) -> Response:
+        """``/api/analyze`` as NDJSON: ``{"progress": label, "done", "total"}`` lines, then
+        ``{"result": ...}`` or ``{"error": ..., "issues": [...]}``."""
+        try:
+            document = await _document(request)
+            parse_document(document, SOURCE)
+        except _BadRequest as exc:
+            return _error(exc.status, exc.issues)
+        except ConfigError as exc:
+            return _error(422, exc.issues)
+        return StreamingResponse(_stream(document, slots), media_type="application/x-ndjson")
+
+    return app
+
+
+def _stream(document: Any, slots: threading.BoundedSemaphore) -> Iterator[str]:
+    """Run :func:`_analyze` in a worker thread and yield its progress, then its answer."""
+    lines: queue.Queue[dict[str, Any] | None] = queue.Queue()
+
+    def progress(label: str) -> Callable[[int, int], None]:
+        return lambda done, total: lines.put({"progress": label, "done": done, "total": total})
+
+    def work() -> None:
+        try:
+            with slots:
+                lines.put({"result": _analyze(document, progress)})
+        except ConfigError as exc:
+            lines.put({"error": "invalid arm document", "issues": _issues_json(exc.issues)})
+        finally:
+            lines.put(None)
+
+    worker = threading.Thread(target=work, daemon=True)
+    worker.start()
+    while (line := lines.get()) is not None:
+        yield json.dumps(line) + "\n"
+    worker.join()

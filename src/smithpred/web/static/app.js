@@ -1,0 +1,528 @@
+// smithpred designer: edits an arm document (the arm file's tables as JSON), asks the server's
+// /api for everything it shows and draws it with Plotly.js (served locally). No number is
+// computed here: responses, frequency data and margins all come from the API.
+"use strict";
+
+const LABELS = {
+  "design.a": ["a", "double closed-loop pole at −a (rad/s)"],
+  "design.e": ["e", "free pole(s): −e, or s² + e s + f"],
+  "design.f": ["f", "free poles: roots of s² + e s + f"],
+  "design.n": ["n", "free pole −n (2.3.4)"],
+  "design.omega_d": ["ω_d", "load frequency to reject (rad/s)"],
+  "controller.K_hat": ["K̂", "gain estimate"],
+  "controller.Td_hat": ["T̂d", "dead-time estimate (s)"],
+  "controller.eps": ["ε", "roll-off of the approximate inverse"],
+  "filter.omega_h": ["ω_h", "reference filter cut-off (rad/s), or auto / none"],
+  "plant.true.K": ["K", "true velocity gain"],
+  "plant.true.Td": ["Td", "true dead time (s)"],
+  "plant.true.omega0": ["ω0", "true rigid mode (rad/s)"],
+  "plant.true.zeta0": ["ζ0", "true rigid-mode damping"],
+};
+const MODE_KEYS = [["omega_tilde", "ω̃"], ["zeta_tilde", "ζ̃"], ["omega", "ω"], ["zeta", "ζ"]];
+const DESIGN_PARAMS = {
+  constant: ["a"], constant_ramp: ["a", "e"], constant_sinusoid: ["a", "e", "f", "omega_d"],
+  constant_ramp_sinusoid: ["a", "e", "f", "n", "omega_d"],
+};
+const DESIGN_DEFAULTS = { a: 1.0, e: 2.0, f: 3.0, n: 1.0, omega_d: 1.5 };
+const ROWS = [
+  ["stable", "stable (exact)"], ["gain_margin_lower", "GM lower"],
+  ["gain_margin_upper", "GM upper"], ["phase_margin_deg", "PM [deg]"],
+  ["crossover_frequency", "  at ω [rad/s]"], ["delay_margin_s", "DM [s]"],
+  ["vector_margin", "VM"], ["vector_margin_frequency", "  at ω [rad/s]"],
+];
+const PLOT_CONFIG = { displaylogo: false, responsive: true };
+
+// what tests and the latency benchmark read
+window.smithpred = { renders: [], marginsUpdates: 0, lastRenderMs: null };
+
+let doc = null;
+let vectorMargin = null;
+let live = null;
+
+// ------------------------------------------------------------------ document paths
+function segments(path) {
+  return path.split(".").flatMap((part) => {
+    const m = part.match(/^(.+)\[(\d+)\]$/);
+    return m ? [m[1], Number(m[2]) - 1] : [part];
+  });
+}
+function getPath(obj, path) {
+  return segments(path).reduce((o, k) => (o == null ? undefined : o[k]), obj);
+}
+function setPath(obj, path, value) {
+  const keys = segments(path);
+  let o = obj;
+  keys.slice(0, -1).forEach((k, i) => {
+    if (o[k] == null) o[k] = typeof keys[i + 1] === "number" ? [] : {};
+    o = o[k];
+  });
+  const last = keys[keys.length - 1];
+  if (value === undefined) delete o[last]; else o[last] = value;
+}
+function parseInput(text) {
+  const t = text.trim();
+  if (t === "") return undefined;
+  const x = Number(t);
+  return /^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$/.test(t) && Number.isFinite(x) ? x : t;
+}
+function trueValue(key) {
+  const t = (doc.plant.true || {})[key];
+  return t === undefined ? doc.plant[key] : t;
+}
+function trueModes() {
+  const t = doc.plant.true || {};
+  return t.modes !== undefined ? t.modes : (doc.plant.modes || []);
+}
+function ensureTrueModes() {
+  doc.plant.true = doc.plant.true || {};
+  if (doc.plant.true.modes === undefined) {
+    doc.plant.true.modes = JSON.parse(JSON.stringify(doc.plant.modes || []));
+  }
+  return doc.plant.true.modes;
+}
+
+// ------------------------------------------------------------------ fields
+function fieldValue(path) {
+  if (path.startsWith("plant.true.modes")) return getPath({ plant: { true: { modes: trueModes() } } }, path);
+  if (path.startsWith("plant.true.")) return trueValue(path.slice("plant.true.".length));
+  return getPath(doc, path);
+}
+function makeField(container, path, label, title) {
+  container.classList.add("field");
+  container.innerHTML = "";
+  const lab = document.createElement("label");
+  lab.textContent = label;
+  lab.title = title || "";
+  const input = document.createElement("input");
+  input.dataset.path = path;
+  input.size = 8;
+  const v = fieldValue(path);
+  input.value = v === undefined ? "" : String(v);
+  input.addEventListener("input", () => {
+    const value = parseInput(input.value);
+    if (path.startsWith("plant.true.modes")) ensureTrueModes();
+    else if (path.startsWith("plant.true.")) doc.plant.true = doc.plant.true || {};
+    setPath(doc, path, value);
+    changed();
+  });
+  const msg = document.createElement("span");
+  msg.className = "msg";
+  msg.dataset.for = path;
+  lab.appendChild(input);
+  container.appendChild(lab);
+  container.appendChild(msg);
+}
+function renderDesignParams() {
+  const box = document.getElementById("design-params");
+  box.innerHTML = "";
+  for (const name of DESIGN_PARAMS[doc.design.kind] || []) {
+    const div = document.createElement("div");
+    box.appendChild(div);
+    const [label, title] = LABELS[`design.${name}`];
+    makeField(div, `design.${name}`, label, title);
+  }
+}
+function renderModes() {
+  const box = document.getElementById("modes");
+  box.innerHTML = "";
+  trueModes().forEach((mode, i) => {
+    const fs = document.createElement("div");
+    fs.className = "mode";
+    const head = document.createElement("div");
+    head.className = "mode-head";
+    head.textContent = `mode ${i + 1}`;
+    const rm = document.createElement("button");
+    rm.type = "button";
+    rm.textContent = "remove";
+    rm.addEventListener("click", () => { ensureTrueModes().splice(i, 1); renderModes(); changed(); });
+    head.appendChild(rm);
+    fs.appendChild(head);
+    for (const [key, label] of MODE_KEYS) {
+      const div = document.createElement("div");
+      fs.appendChild(div);
+      makeField(div, `plant.true.modes[${i + 1}].${key}`, label + (i + 1), "");
+    }
+    box.appendChild(fs);
+  });
+}
+function renderControls() {
+  document.getElementById("kind").value = doc.design.kind;
+  renderDesignParams();
+  document.querySelectorAll("[data-field]").forEach((div) => {
+    const [label, title] = LABELS[div.dataset.field];
+    makeField(div, div.dataset.field, label, title);
+  });
+  renderModes();
+  const vm = (doc.analysis || {}).vm_map;
+  const c = doc.controller || {};
+  const Khat = c.K_hat ?? doc.plant.K;
+  const That = c.Td_hat ?? doc.plant.Td;
+  if (vm && vm.K && vm.K.min !== undefined && vm.Td && vm.Td.min !== undefined) {
+    document.getElementById("vm-k-lo").value = +(vm.K.min / Khat).toPrecision(6);
+    document.getElementById("vm-k-hi").value = +(vm.K.max / Khat).toPrecision(6);
+    document.getElementById("vm-td-lo").value = +(vm.Td.min - That).toPrecision(6);
+    document.getElementById("vm-td-hi").value = +(vm.Td.max - That).toPrecision(6);
+  }
+  const rel = ((doc.plant.uncertainty || {}).relative);
+  if (typeof rel === "number") document.getElementById("rob-rel").value = +(100 * rel).toPrecision(6);
+}
+
+// ------------------------------------------------------------------ messages
+function showIssues(issues) {
+  clearIssues();
+  const general = [];
+  for (const issue of issues) {
+    const el = document.querySelector(`.msg[data-for="${CSS.escape(issue.path)}"]`);
+    if (el) {
+      el.textContent = issue.text;
+      el.parentElement.querySelector("input").classList.add("invalid");
+    } else {
+      general.push(issue.text);
+    }
+  }
+  document.getElementById("general-error").textContent = general.join("\n");
+}
+function clearIssues() {
+  document.querySelectorAll(".msg").forEach((el) => { el.textContent = ""; });
+  document.querySelectorAll("input.invalid").forEach((el) => el.classList.remove("invalid"));
+  document.getElementById("general-error").textContent = "";
+}
+function setStatus(text, cls) {
+  const el = document.getElementById("status");
+  el.textContent = text;
+  el.className = "status " + (cls || "");
+}
+
+// ------------------------------------------------------------------ API
+async function post(url, body) {
+  const r = await fetch(url, { method: "POST", headers: { "Content-Type": "application/json" }, body });
+  const data = (r.headers.get("content-type") || "").includes("json") ? await r.json() : await r.text();
+  return { ok: r.ok, status: r.status, data };
+}
+function withoutSweeps(d, keep) {
+  const copy = JSON.parse(JSON.stringify(d));
+  if (copy.analysis) {
+    for (const k of ["vm_map", "robustness"]) if (k !== keep) delete copy.analysis[k];
+  }
+  return copy;
+}
+
+// ------------------------------------------------------------------ updates
+let inflight = false;
+let pendingSince = null;
+let marginsTimer = null;
+let marginsSeq = 0;
+
+function changed() {
+  writeHash();
+  const now = performance.now();
+  if (inflight) { if (pendingSince === null) pendingSince = now; return; }
+  update(now);
+  scheduleMargins();
+}
+async function update(started) {
+  inflight = true;
+  const body = JSON.stringify({ arm: doc });
+  try {
+    const r = await post("/api/live", body);
+    if (r.ok) {
+      clearIssues();
+      live = r.data;
+      await drawLive();
+      const ms = performance.now() - started;
+      window.smithpred.renders.push(ms);
+      window.smithpred.lastRenderMs = ms;
+      setStatus(`plots in ${ms.toFixed(0)} ms`, "ok");
+      showWarnings(live.warnings);
+    } else if (r.status === 422) {
+      showIssues(r.data.issues);
+      setStatus("invalid value: see the marked field", "bad");
+    } else {
+      setStatus(`server error ${r.status}`, "bad");
+    }
+  } finally {
+    inflight = false;
+    if (pendingSince !== null) {
+      const since = pendingSince;
+      pendingSince = null;
+      update(since);
+      scheduleMargins();
+    }
+  }
+}
+function scheduleMargins() {
+  document.getElementById("margins").dataset.state = "stale";
+  clearTimeout(marginsTimer);
+  marginsTimer = setTimeout(updateMargins, 120);
+}
+async function updateMargins() {
+  const seq = ++marginsSeq;
+  const r = await post("/api/margins", JSON.stringify({ arm: withoutSweeps(doc) }));
+  if (seq !== marginsSeq) return;
+  const table = document.getElementById("margins");
+  if (!r.ok) { table.dataset.state = "invalid"; return; }
+  drawMargins(r.data.margins);
+  table.dataset.state = "fresh";
+  window.smithpred.marginsUpdates += 1;
+}
+function showWarnings(list) {
+  const ul = document.getElementById("warnings");
+  ul.innerHTML = "";
+  for (const w of list || []) {
+    const li = document.createElement("li");
+    li.textContent = w;
+    ul.appendChild(li);
+  }
+}
+
+// ------------------------------------------------------------------ drawing
+function fmt(v) {
+  if (v === null || v === undefined) return "none";
+  if (typeof v === "boolean") return v ? "stable" : "UNSTABLE";
+  return Number(v).toPrecision(4);
+}
+function drawMargins(margins) {
+  const loops = Object.keys(margins);
+  const table = document.getElementById("margins");
+  table.querySelector("thead tr").innerHTML =
+    "<th></th>" + loops.map((l) => `<th>${l} plant</th>`).join("");
+  const body = table.querySelector("tbody");
+  body.innerHTML = "";
+  for (const [key, title] of ROWS) {
+    const tr = document.createElement("tr");
+    const th = document.createElement("th");
+    th.textContent = title;
+    tr.appendChild(th);
+    for (const loop of loops) {
+      const td = document.createElement("td");
+      const v = margins[loop][key];
+      td.dataset.key = key;
+      td.dataset.loop = loop;
+      td.dataset.value = JSON.stringify(v);
+      td.textContent = fmt(v);
+      if (key === "stable") td.className = v ? "ok" : "bad";
+      tr.appendChild(td);
+    }
+    body.appendChild(tr);
+  }
+  vectorMargin = margins.true.vector_margin;
+  const nyq = document.getElementById("plot-nyquist");
+  if (nyq.data) Plotly.relayout(nyq, { shapes: nyquistShapes() });
+}
+function nyquistShapes() {
+  const shapes = [{ type: "circle", xref: "x", yref: "y", x0: -1, y0: -1, x1: 1, y1: 1,
+    line: { color: "black", width: 1, dash: "dot" } }];
+  if (vectorMargin !== null) {
+    shapes.push({ type: "circle", xref: "x", yref: "y", x0: -1 - vectorMargin, x1: -1 + vectorMargin,
+      y0: -vectorMargin, y1: vectorMargin, line: { color: "red", width: 1.2, dash: "dash" } });
+  }
+  return shapes;
+}
+function responseFigure(res, title, withRef) {
+  const traces = [
+    { x: res.t, y: res.y, name: "velocity y", line: { width: 1.6 } },
+    { x: res.t, y: res.u, name: "torque u", xaxis: "x", yaxis: "y2", line: { width: 1.2 } },
+  ];
+  if (withRef) traces.push({ x: [res.t[0], res.t[res.t.length - 1]], y: [1, 1], name: "reference",
+    line: { dash: "dash", color: "gray", width: 1 } });
+  return [traces, {
+    title: { text: title, font: { size: 13 }, x: 0.08, xanchor: "left" },
+    margin: { l: 50, r: 10, t: 30, b: 35 },
+    yaxis: { domain: [0.55, 1], title: { text: "velocity" } },
+    yaxis2: { domain: [0, 0.45], title: { text: "torque" }, anchor: "x" },
+    xaxis: { title: { text: "t [s]" }, anchor: "y2" }, legend: { orientation: "h", y: 1.1, x: 1, xanchor: "right" },
+    uirevision: title,
+  }];
+}
+async function drawLive() {
+  const sp = responseFigure(live.responses.setpoint, "setpoint step", true);
+  const ld = responseFigure(live.responses.load, "load step (torque at the plant input)", false);
+  const re = live.nyquist.re.map((x, i) => {
+    const y = live.nyquist.im[i];
+    return x === null || y === null || Math.hypot(x, y) > 1e3 ? null : x;
+  });
+  const im = live.nyquist.im.map((y, i) => (re[i] === null ? null : y));
+  await Promise.all([
+    Plotly.react("plot-setpoint", sp[0], sp[1], PLOT_CONFIG),
+    Plotly.react("plot-load", ld[0], ld[1], PLOT_CONFIG),
+    Plotly.react("plot-tyd", [{ x: live.omega, y: live.disturbance, name: "|T_yd|" }], {
+      title: { text: "|T_yd(jω)|: load to velocity", font: { size: 13 } },
+      xaxis: { type: "log", title: { text: "ω [rad/s]" } }, yaxis: { type: "log" },
+      margin: { l: 50, r: 10, t: 30, b: 35 }, uirevision: "tyd",
+    }, PLOT_CONFIG),
+    Plotly.react("plot-nyquist", [
+      { x: re, y: im, name: "G(jω)", line: { width: 1.4 } },
+      { x: re, y: im.map((y) => (y === null ? null : -y)), name: "G(−jω)",
+        line: { width: 0.8, dash: "dot", color: "#1f77b4" }, showlegend: false },
+      { x: [-1], y: [0], mode: "markers", marker: { symbol: "cross", color: "red", size: 9 },
+        name: "−1" },
+    ], {
+      title: { text: "Nyquist: G = P·Cv (true plant); red: vector-margin circle", font: { size: 13 } },
+      xaxis: { range: [-3, 1.5], title: { text: "Re" } },
+      yaxis: { range: [-2.5, 2.5], scaleanchor: "x", title: { text: "Im" } },
+      shapes: nyquistShapes(), margin: { l: 50, r: 10, t: 30, b: 35 }, uirevision: "nyq",
+      showlegend: false,
+    }, PLOT_CONFIG),
+  ]);
+  document.body.dataset.rendered = String(window.smithpred.renders.length + 1);
+}
+
+// ------------------------------------------------------------------ on demand (streamed)
+async function streamAnalyze(d, label) {
+  const bar = document.getElementById("progress");
+  const text = document.getElementById("progress-label");
+  const err = document.getElementById("ondemand-error");
+  err.textContent = "";
+  bar.hidden = false;
+  bar.value = 0;
+  text.textContent = `${label}…`;
+  const r = await fetch("/api/analyze/stream", { method: "POST",
+    headers: { "Content-Type": "application/json" }, body: JSON.stringify({ arm: d }) });
+  if (!r.ok) {
+    const data = await r.json();
+    bar.hidden = true;
+    text.textContent = "";
+    err.textContent = data.issues.map((i) => i.text).join("\n");
+    return null;
+  }
+  const reader = r.body.getReader();
+  const decoder = new TextDecoder();
+  let buffer = "";
+  let last = null;
+  for (;;) {
+    const { value, done } = await reader.read();
+    if (done) break;
+    buffer += decoder.decode(value, { stream: true });
+    let i;
+    while ((i = buffer.indexOf("\n")) >= 0) {
+      const line = JSON.parse(buffer.slice(0, i));
+      buffer = buffer.slice(i + 1);
+      if (line.progress !== undefined) {
+        bar.value = line.done / line.total;
+        text.textContent = `${line.progress}: ${line.done}/${line.total}`;
+      } else {
+        last = line;
+      }
+    }
+  }
+  bar.hidden = true;
+  text.textContent = "";
+  if (last && last.issues) { err.textContent = last.issues.map((i) => i.text).join("\n"); return null; }
+  return last && last.result;
+}
+function numberOf(id) { return parseInput(document.getElementById(id).value); }
+async function runVmMap() {
+  const c = doc.controller || {};
+  const Khat = c.K_hat ?? doc.plant.K;
+  const That = c.Td_hat ?? doc.plant.Td;
+  const n = numberOf("vm-n");
+  const [klo, khi, tlo, thi] = ["vm-k-lo", "vm-k-hi", "vm-td-lo", "vm-td-hi"].map(numberOf);
+  doc.analysis = doc.analysis || {};
+  doc.analysis.vm_map = {
+    K: { min: klo * Khat, max: khi * Khat, points: n },
+    Td: { min: That + tlo, max: That + thi, points: n },
+  };
+  writeHash();
+  const result = await streamAnalyze(withoutSweeps(doc, "vm_map"), "VM map");
+  if (!result || !result.vm_map) return;
+  const vm = result.vm_map;
+  const tk = trueValue("K");
+  const ttd = trueValue("Td");
+  await Plotly.react("plot-vm", [
+    { type: "heatmap", x: vm.Td.map((t) => t - That), y: vm.K.map((k) => k / Khat), z: vm.vm,
+      colorscale: "Viridis", colorbar: { title: { text: "VM" } }, hoverongaps: false },
+    { x: [ttd - That], y: [tk / Khat], mode: "markers", name: "true plant",
+      marker: { symbol: "star", size: 14, color: "white", line: { color: "black", width: 1 } } },
+  ], {
+    title: { text: `vector margin over (K/K̂, Td − T̂d): ${vm.stable_points}/${vm.points} stable (blank: unstable)`,
+      font: { size: 13 } },
+    xaxis: { title: { text: "Td − T̂d [s]" } }, yaxis: { title: { text: "K/K̂" } },
+    margin: { l: 50, r: 10, t: 30, b: 35 },
+  }, PLOT_CONFIG);
+  document.getElementById("plot-vm").dataset.points = String(vm.points);
+}
+async function runRobustness() {
+  const rel = numberOf("rob-rel");
+  const family = document.getElementById("rob-family").value;
+  doc.plant.uncertainty = { relative: typeof rel === "number" ? rel / 100 : rel };
+  doc.analysis = doc.analysis || {};
+  doc.analysis.robustness = { ...(doc.analysis.robustness || {}), families: [family] };
+  writeHash();
+  const result = await streamAnalyze(withoutSweeps(doc, "robustness"), family);
+  const box = document.getElementById("robustness");
+  if (!result) { box.textContent = ""; return; }
+  const rob = result.robustness[family];
+  box.className = "verdict " + (rob.all_stable ? "ok" : "bad");
+  box.dataset.allStable = String(rob.all_stable);
+  box.textContent = `±${rel} % (${family}): ${rob.members} plants, ${rob.stable} stable (exact), ` +
+    `${rob.small_gain} meet |Δm| < 1/|T0| (3.6); worst max|Δm·T0| = ${fmt(rob.worst_peak)}` +
+    ` (${rob.worst_member}): ${rob.all_stable ? "all stable" : "NOT all stable"}`;
+}
+
+// ------------------------------------------------------------------ URL state, download
+function encodeDoc(d) {
+  const bytes = new TextEncoder().encode(JSON.stringify(d));
+  let s = "";
+  bytes.forEach((b) => { s += String.fromCharCode(b); });
+  return btoa(s).replace(/\+/g, "-").replace(/\//g, "_").replace(/=+$/, "");
+}
+function decodeDoc(text) {
+  const s = atob(text.replace(/-/g, "+").replace(/_/g, "/"));
+  return JSON.parse(new TextDecoder().decode(Uint8Array.from(s, (c) => c.charCodeAt(0))));
+}
+function writeHash() {
+  history.replaceState(null, "", `#arm=${encodeDoc(doc)}`);
+}
+async function download() {
+  const r = await post("/api/arm.toml", JSON.stringify({ arm: doc }));
+  if (!r.ok) { showIssues(r.data.issues); setStatus("fix the marked field to download", "bad"); return; }
+  const a = document.createElement("a");
+  a.href = URL.createObjectURL(new Blob([r.data], { type: "application/toml" }));
+  a.download = "arm.toml";
+  document.body.appendChild(a);
+  a.click();
+  a.remove();
+}
+
+async function start() {
+  const m = location.hash.match(/^#arm=([A-Za-z0-9_-]+)$/);
+  if (m) {
+    try { doc = decodeDoc(m[1]); } catch (e) { doc = null; }
+  }
+  if (!doc) doc = (await (await fetch("/api/arm")).json()).arm;
+  renderControls();
+  document.getElementById("kind").addEventListener("change", (ev) => {
+    doc.design.kind = ev.target.value;
+    for (const k of Object.keys(doc.design)) {
+      if (k !== "kind" && !DESIGN_PARAMS[doc.design.kind].includes(k)) delete doc.design[k];
+    }
+    for (const k of DESIGN_PARAMS[doc.design.kind]) {
+      if (doc.design[k] === undefined) doc.design[k] = DESIGN_DEFAULTS[k];
+    }
+    renderDesignParams();
+    changed();
+  });
+  document.getElementById("add-mode").addEventListener("click", () => {
+    const modes = ensureTrueModes();
+    const last = modes[modes.length - 1];
+    const base = last ? last.omega * 1.3 : trueValue("omega0") * 1.2;
+    modes.push({ omega_tilde: base, zeta_tilde: 0.2, omega: base * 1.1, zeta: 0.05 });
+    renderModes();
+    changed();
+  });
+  document.getElementById("download").addEventListener("click", download);
+  document.getElementById("share").addEventListener("click", () => {
+    writeHash();
+    if (navigator.clipboard) navigator.clipboard.writeText(location.href).catch(() => {});
+    setStatus("link with this design in the address bar (copied)", "ok");
+  });
+  Plotly.newPlot("plot-vm", [], {
+    title: { text: "vector-margin map: press \u201cVM map\u201d", font: { size: 13 } },
+    xaxis: { title: { text: "Td − T̂d [s]" } }, yaxis: { title: { text: "K/K̂" } },
+    margin: { l: 50, r: 10, t: 30, b: 35 },
+  }, PLOT_CONFIG);
+  document.getElementById("vm-run").addEventListener("click", runVmMap);
+  document.getElementById("rob-run").addEventListener("click", runRobustness);
+  changed();
+}
+start();
