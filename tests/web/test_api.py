@@ -1,0 +1,187 @@
+"""The designer's JSON API without a browser (FastAPI's TestClient): the same JSON as the CLI for
+the same file, the CLI's path-named messages as HTTP 422, bounded requests."""
+
+import copy
+import json
+import socket
+import tomllib
+import urllib.request
+from concurrent.futures import ThreadPoolExecutor
+
+import pytest
+
+pytest.importorskip("fastapi")
+pytest.importorskip("httpx2")
+
+from fastapi.testclient import TestClient  # noqa: E402
+
+from smithpred.cli import main  # noqa: E402
+from smithpred.config import arm_toml  # noqa: E402
+from smithpred.web.app import MAX_BODY_BYTES  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def client(app):
+    return TestClient(app)
+
+
+@pytest.fixture
+def small_document(example_document):
+    """The example arm with a 3 x 3 VM map and one family (a quick ``analyze``)."""
+    doc = copy.deepcopy(example_document)
+    doc["analysis"]["vm_map"] = {"K": {"min": 10.0, "max": 30.0, "points": 3},
+                                 "Td": {"min": 0.1, "max": 0.3, "points": 3}}
+    doc["analysis"]["robustness"]["families"] = ["one_at_a_time"]
+    doc["analysis"]["frequencies"]["points"] = 200
+    return doc
+
+
+def _cli_json(tmp_path, monkeypatch, capsys, doc, *command):
+    """``smithpred COMMAND arm.toml ... --json`` on the file the API writes for ``doc``."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "arm.toml").write_text(arm_toml(doc), encoding="utf-8")
+    capsys.readouterr()
+    assert main([command[0], "arm.toml", *command[1:], "--json"]) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_health(client):
+    body = client.get("/api/health").json()
+    assert body["status"] == "ok" and body["version"]
+
+
+def test_start_document_is_the_given_arm(client, example_document):
+    assert client.get("/api/arm").json() == {"arm": example_document}
+
+
+def test_design_answer_is_the_cli_json(client, small_document, tmp_path, monkeypatch, capsys):
+    small_document["design"]["a"] = 1.3
+    api = client.post("/api/design", json={"arm": small_document})
+    assert api.status_code == 200
+    assert api.json() == _cli_json(tmp_path, monkeypatch, capsys, small_document, "design")
+    assert api.json()["design"]["parameters"]["a"] == 1.3
+
+
+def test_simulate_answer_is_the_cli_json(client, small_document, tmp_path, monkeypatch, capsys):
+    small_document["simulation"]["horizon"] = 5.0
+    api = client.post("/api/simulate", json={"arm": small_document}).json()
+    cli = _cli_json(tmp_path, monkeypatch, capsys, small_document, "simulate", "--out", "out")
+    assert cli.pop("out") == "out"
+    assert api == cli
+    assert set(api["runs"]) == {"reference_step", "load_step", "load_sinusoid"}
+
+
+def test_analyze_answer_is_the_cli_json(client, small_document, tmp_path, monkeypatch, capsys):
+    small_document["plant"]["true"]["K"] = 24.0  # true plant != model: both loops reported
+    api = client.post("/api/analyze", json={"arm": small_document}).json()
+    cli = _cli_json(tmp_path, monkeypatch, capsys, small_document, "analyze", "--out", "out")
+    assert api == cli
+    assert set(api["margins"]) == {"true", "model"} and api["vm_map"]["points"] == 9
+
+
+def test_margins_are_analyze_without_the_sweeps(client, small_document):
+    full = client.post("/api/analyze", json={"arm": small_document}).json()
+    quick = client.post("/api/margins", json={"arm": small_document}).json()
+    assert quick["margins"] == full["margins"] and quick["robustness"] == {}
+    assert "vm_map" not in quick
+
+
+def test_live_data_matches_the_simulation(client, small_document):
+    live = client.post("/api/live", json={"arm": small_document}).json()
+    sp = live["responses"]["setpoint"]
+    assert sp["t"][0] == 0.0 and sp["t"][-1] == pytest.approx(20.0)
+    assert abs(sp["y"][-1] - 1.0) < 1e-3  # type 1: the velocity settles at the reference
+    assert abs(live["responses"]["load"]["u"][-1] + 1.0) < 1e-3  # torque cancels the unit load
+    assert len(live["nyquist"]["re"]) == len(live["omega"]) == 200
+
+
+def test_stream_reports_progress_then_the_analyze_answer(client, small_document):
+    lines = [json.loads(line) for line in
+             client.post("/api/analyze/stream", json={"arm": small_document}).text.splitlines()]
+    progress = [line for line in lines if "progress" in line]
+    assert {p["progress"] for p in progress} == {"VM map", "one_at_a_time"}
+    assert all(0 < p["done"] <= p["total"] for p in progress)
+    full = client.post("/api/analyze", json={"arm": small_document}).json()
+    assert lines[-1] == {"result": full}
+
+
+def test_arm_toml_download_is_the_document(client, small_document):
+    r = client.post("/api/arm.toml", json={"arm": small_document})
+    assert r.status_code == 200 and "attachment" in r.headers["content-disposition"]
+    assert tomllib.loads(r.text) == small_document
+
+
+@pytest.mark.parametrize("endpoint", ["design", "simulate", "analyze", "live", "arm.toml"])
+def test_bad_value_is_422_with_the_cli_message(client, example_document, endpoint):
+    doc = copy.deepcopy(example_document)
+    doc["plant"]["modes"].append({"omega_tilde": 150.0, "zeta_tilde": 0.2, "omega": 160.0,
+                                  "zeta": 1.3})
+    r = client.post(f"/api/{endpoint}", json={"arm": doc})
+    assert r.status_code == 422
+    assert [i["text"] for i in r.json()["issues"]] == [
+        "plant.modes[2].zeta = 1.3: must be in (0, 1)"]
+
+
+@pytest.mark.parametrize(("body", "text"), [
+    (b"not json", "the body is not valid JSON"),
+    (b"[" * 100_000, "the body is not valid JSON"),
+    (b'{"arm": {}, "extra": 1}', 'the body must be {"arm": <arm document>}'),
+    (b'{"arm": [1]}', "an arm document must be a table"),
+    (b'{"arm": {"plant": {"K": null}}}', "plant.K: null is not a value TOML can hold"),
+    (b'{"arm": {"plant": {"K": "abc"}}}', 'plant.K = "abc": must be a finite number'),
+])
+def test_malformed_bodies_are_422_never_500(client, body, text):
+    r = client.post("/api/design", content=body)
+    assert r.status_code == 422
+    assert any(text in i["text"] for i in r.json()["issues"])
+
+
+def test_work_is_bounded_as_in_the_cli(client, example_document):
+    doc = copy.deepcopy(example_document)
+    doc["simulation"]["horizon"] = 1e6
+    r = client.post("/api/live", json={"arm": doc})
+    assert r.status_code == 422
+    assert r.json()["issues"][0]["path"] == "simulation.dt"
+
+
+def test_request_size_is_limited(client):
+    r = client.post("/api/design", content=b" " * (MAX_BODY_BYTES + 1))
+    assert r.status_code == 413
+
+
+def test_only_the_fixed_assets_are_served(client):
+    assert client.get("/static/plotly.min.js").status_code == 200
+    assert client.get("/static/app.js").status_code == 200
+    for path in ("/static/app.py", "/static/..%2fapp.py", "/static/index.html"):
+        assert client.get(path).status_code == 404
+    assert "<script src=\"/static/plotly.min.js\">" in client.get("/").text
+
+
+def test_fifty_concurrent_requests_all_succeed(server, example_document):
+    body = json.dumps({"arm": example_document}).encode()
+
+    def ask(i):
+        kind = ("design", "live", "arm.toml")[i % 3]
+        req = urllib.request.Request(f"{server}/api/{kind}", data=body,
+                                     headers={"Content-Type": "application/json"})
+        with urllib.request.urlopen(req, timeout=120) as r:
+            return r.status, len(r.read())
+
+    with ThreadPoolExecutor(50) as pool:
+        answers = list(pool.map(ask, range(50)))
+    assert [status for status, _ in answers] == [200] * 50
+    assert all(size > 0 for _, size in answers)
+
+
+def test_serve_refuses_a_busy_port_and_a_bad_file(tmp_path, capsys):
+    with socket.socket() as busy:
+        busy.bind(("127.0.0.1", 0))
+        busy.listen()
+        port = busy.getsockname()[1]
+        assert main(["serve", "--port", str(port), "--no-browser"]) == 2
+    assert "cannot listen on 127.0.0.1" in capsys.readouterr().err
+    bad = tmp_path / "arm.toml"
+    bad.write_text("[plant]\nK = -1\n", encoding="utf-8")
+    assert main(["serve", str(bad), "--no-browser"]) == 2
+    assert "plant.K = -1: must be > 0" in capsys.readouterr().err
+    assert main(["serve", "--port", "70000", "--no-browser"]) == 2
