@@ -1,6 +1,7 @@
 """Fixtures of the designer's tests: the app, a live server on a free loopback port, and
 Debian's Chromium driven by Playwright (Playwright's own browser download is not used)."""
 
+import copy
 import socket
 import threading
 import time
@@ -25,10 +26,21 @@ def example_document():
 
 
 @pytest.fixture(scope="session")
-def app(example_document):
+def start_document(example_document):
+    """The arm the test server starts at: the example with a 2 x 2 VM map and one family, so
+    that ``smithpred analyze`` of a downloaded session takes seconds."""
+    doc = copy.deepcopy(example_document)
+    doc["analysis"]["vm_map"] = {"K": {"min": 5.0, "max": 40.0, "points": 2},
+                                 "Td": {"min": 0.1, "max": 0.4, "points": 2}}
+    doc["analysis"]["robustness"]["families"] = ["one_at_a_time"]
+    return doc
+
+
+@pytest.fixture(scope="session")
+def app(start_document):
     from smithpred.web.app import create_app
 
-    return create_app(example_document)
+    return create_app(start_document)
 
 
 @pytest.fixture(scope="session")
@@ -62,17 +74,31 @@ def browser():
         b.close()
 
 
-@pytest.fixture
-def page(browser, server):
-    """A fresh page at the designer, with its console errors collected in ``page.errors``."""
+def open_designer(browser, url):
+    """A page at ``url`` once its plots and margins are drawn; its console errors and uncaught
+    exceptions are collected in ``page.errors``."""
     context = browser.new_context(accept_downloads=True, viewport={"width": 1400, "height": 1000})
     pg = context.new_page()
     pg.errors = []
     pg.on("console", lambda msg: pg.errors.append(msg.text) if msg.type == "error" else None)
     pg.on("pageerror", lambda exc: pg.errors.append(str(exc)))
-    pg.goto(server + "/")
+    pg.goto(url)
     pg.wait_for_function("window.smithpred && window.smithpred.renders.length > 0",
                          timeout=60_000)
     pg.wait_for_selector("#margins[data-state=fresh]", timeout=60_000)
+    return pg
+
+
+@pytest.fixture(scope="module")
+def designer(browser, server):
+    """One designer page shared by a module's tests (loading it is most of their time)."""
+    pg = open_designer(browser, server + "/")
     yield pg
-    context.close()
+    pg.context.close()
+
+
+@pytest.fixture
+def page(designer):
+    """The shared designer page, its error list emptied for this test."""
+    designer.errors.clear()
+    return designer

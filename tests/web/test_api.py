@@ -50,8 +50,8 @@ def test_health(client):
     assert body["status"] == "ok" and body["version"]
 
 
-def test_start_document_is_the_given_arm(client, example_document):
-    assert client.get("/api/arm").json() == {"arm": example_document}
+def test_start_document_is_the_given_arm(client, start_document):
+    assert client.get("/api/arm").json() == {"arm": start_document}
 
 
 def test_design_answer_is_the_cli_json(client, small_document, tmp_path, monkeypatch, capsys):

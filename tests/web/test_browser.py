@@ -1,0 +1,123 @@
+"""The designer in a real browser (Debian's Chromium through Playwright): the page loads
+cleanly, its margins are the CLI's for the downloaded file, invalid values are shown where they
+were typed, the download and the URL carry the session, the sweeps run on demand."""
+
+import json
+import tomllib
+
+import pytest
+
+from smithpred.cli import main
+
+from .conftest import open_designer
+
+pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
+
+
+def _fill(page, path, value):
+    """Type ``value`` into the field of ``path`` and wait for the plots to be redrawn."""
+    before = page.evaluate("window.smithpred.renders.length")
+    page.fill(f'input[data-path="{path}"]', str(value))
+    page.wait_for_function(f"window.smithpred.renders.length > {before}", timeout=60_000)
+
+
+def _wait_margins(page, before):
+    page.wait_for_function(
+        f"window.smithpred.marginsUpdates > {before} && "
+        "document.querySelector('#margins').dataset.state === 'fresh'", timeout=60_000)
+
+
+def _download(page, tmp_path):
+    with page.expect_download() as info:
+        page.click("#download")
+    path = tmp_path / "arm.toml"
+    info.value.save_as(path)
+    return path
+
+
+def _cli(capsys, *argv):
+    capsys.readouterr()
+    assert main(list(argv)) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_page_loads_with_every_view_and_no_console_error(page):
+    for plot in ("setpoint", "load", "tyd", "nyquist"):
+        assert page.locator(f"#plot-{plot} .main-svg").count() > 0
+    assert page.locator("#margins td[data-key=stable]").first.text_content() == "stable"
+    assert page.errors == []
+
+
+def test_margins_follow_a_parameter_and_equal_the_cli(page, tmp_path, monkeypatch, capsys):
+    before = page.evaluate("window.smithpred.marginsUpdates")
+    _fill(page, "controller.K_hat", 23.5)
+    _wait_margins(page, before)
+    cells = page.eval_on_selector_all(
+        "#margins td", "tds => tds.map(td => [td.dataset.loop, td.dataset.key, td.dataset.value])")
+    monkeypatch.chdir(tmp_path)
+    path = _download(page, tmp_path)
+    assert tomllib.loads(path.read_text())["controller"]["K_hat"] == 23.5
+    cli = _cli(capsys, "analyze", str(path), "--out", str(tmp_path / "out"), "--json")
+    assert {loop for loop, _, _ in cells} == set(cli["margins"]) == {"true"}
+    for loop, key, text in cells:
+        shown, expected = json.loads(text), cli["margins"][loop][key]
+        if isinstance(expected, float):
+            assert shown == pytest.approx(expected, rel=1e-9, abs=1e-12), key
+        else:
+            assert shown == expected, key
+    assert page.errors == []
+
+
+def test_invalid_value_is_shown_next_to_its_field_and_nothing_breaks(page):
+    path = "plant.true.modes[1].zeta"
+    page.fill(f'input[data-path="{path}"]', "1.3")
+    message = page.locator(f'.msg[data-for="{path}"]')
+    message.filter(has_text="must be").wait_for(timeout=60_000)
+    assert message.text_content() == "plant.true.modes[1].zeta = 1.3: must be in (0, 1)"
+    assert page.locator(f'input[data-path="{path}"].invalid').count() == 1
+    _fill(page, path, 0.07)  # fixed: the message goes, the plots are redrawn
+    assert message.text_content() == ""
+    assert page.locator("input.invalid").count() == 0
+    # the 422 answer is logged by Chromium as a failed resource; nothing else went wrong
+    assert all("422" in e for e in page.errors), page.errors
+
+
+def test_download_round_trips_through_smithpred_design(page, tmp_path, capsys):
+    page.select_option("#kind", "constant_ramp")
+    page.wait_for_selector('input[data-path="design.e"]')
+    _fill(page, "design.a", 0.8)
+    path = _download(page, tmp_path)
+    document = page.evaluate("JSON.parse(JSON.stringify(doc))")
+    assert tomllib.loads(path.read_text()) == document
+    cli = _cli(capsys, "design", str(path), "--json")
+    assert cli["design"]["kind"] == "constant_ramp"
+    assert cli["design"]["parameters"] == {"a": 0.8, "e": 2.0}
+    api = page.evaluate(
+        "async () => (await fetch('/api/design', {method: 'POST', headers: "
+        "{'Content-Type': 'application/json'}, body: JSON.stringify({arm: doc})})).json()")
+    assert api == {**cli, "file": "arm.toml"}
+
+
+def test_the_url_carries_the_design(page, browser):
+    _fill(page, "plant.true.Td", 0.23)
+    assert "#arm=" in page.url
+    other = open_designer(browser, page.url)
+    try:
+        assert other.input_value('input[data-path="plant.true.Td"]') == "0.23"
+        assert other.evaluate("doc") == page.evaluate("doc")
+        assert other.errors == []
+    finally:
+        other.context.close()
+
+
+def test_vm_map_and_robustness_on_demand(page):
+    page.fill("#vm-n", "5")
+    page.click("#vm-run")
+    page.wait_for_selector("#plot-vm[data-points='25']", timeout=60_000)
+    assert page.locator("#plot-vm .heatmaplayer, #plot-vm .hm").count() > 0
+    page.fill("#rob-rel", "10")
+    page.click("#rob-run")
+    page.wait_for_selector("#robustness[data-all-stable]", timeout=60_000)
+    assert "one_at_a_time" in page.text_content("#robustness")
+    assert page.get_attribute("#robustness", "data-all-stable") in ("true", "false")
+    assert page.errors == []
