@@ -17,13 +17,26 @@ const LABELS = {
   "plant.true.Td": ["Td", "true dead time (s)"],
   "plant.true.omega0": ["ω0", "true rigid mode (rad/s)"],
   "plant.true.zeta0": ["ζ0", "true rigid-mode damping"],
+  "plant.K": ["K", "model velocity gain"],
+  "plant.Td": ["Td", "model dead time (s)"],
+  "plant.omega0": ["ω0", "model rigid mode (rad/s)"],
+  "plant.zeta0": ["ζ0", "model rigid-mode damping"],
+  "controller.pade_order": ["Padé order", "rational implementation (2.4), 1..10"],
+  "simulation.horizon": ["horizon", "time responses over [0, horizon] (s)"],
+  "simulation.dt": ["dt", "output sample spacing (s)"],
+  "design.system_type": ["system type", "poles of Cv at s = 0"],
+  "design.sinusoids": ["sinusoids", 'JSON, e.g. [{"omega": 1.5, "multiplicity": 1}]'],
+  "design.free_poles": ["free poles", 'JSON, e.g. [-2, {"re": -1, "im": 1}]'],
 };
+const JSON_FIELDS = new Set(["design.sinusoids", "design.free_poles"]);
 const MODE_KEYS = [["omega_tilde", "ω̃"], ["zeta_tilde", "ζ̃"], ["omega", "ω"], ["zeta", "ζ"]];
 const DESIGN_PARAMS = {
   constant: ["a"], constant_ramp: ["a", "e"], constant_sinusoid: ["a", "e", "f", "omega_d"],
   constant_ramp_sinusoid: ["a", "e", "f", "n", "omega_d"],
+  general: ["a", "system_type", "sinusoids", "free_poles"],
 };
-const DESIGN_DEFAULTS = { a: 1.0, e: 2.0, f: 3.0, n: 1.0, omega_d: 1.5 };
+const DESIGN_DEFAULTS = { a: 1.0, e: 2.0, f: 3.0, n: 1.0, omega_d: 1.5, system_type: 1,
+  sinusoids: [], free_poles: [] };
 const ROWS = [
   ["stable", "stable (exact)"], ["gain_margin_lower", "GM lower"],
   ["gain_margin_upper", "GM upper"], ["phase_margin_deg", "PM [deg]"],
@@ -33,7 +46,7 @@ const ROWS = [
 const PLOT_CONFIG = { displaylogo: false, responsive: true };
 
 // what tests and the latency benchmark read
-window.smithpred = { renders: [], marginsUpdates: 0, lastRenderMs: null };
+window.smithpred = { renders: [], margins: [], phases: [], marginsUpdates: 0, lastRenderMs: null };
 
 let doc = null;
 let vectorMargin = null;
@@ -73,7 +86,11 @@ function trueModes() {
   const t = doc.plant.true || {};
   return t.modes !== undefined ? t.modes : (doc.plant.modes || []);
 }
-function ensureTrueModes() {
+function modesOf(base) {
+  return base === "plant" ? (doc.plant.modes || []) : trueModes();
+}
+function ensureModes(base) {
+  if (base === "plant") { doc.plant.modes = doc.plant.modes || []; return doc.plant.modes; }
   doc.plant.true = doc.plant.true || {};
   if (doc.plant.true.modes === undefined) {
     doc.plant.true.modes = JSON.parse(JSON.stringify(doc.plant.modes || []));
@@ -97,12 +114,16 @@ function makeField(container, path, label, title) {
   input.dataset.path = path;
   input.size = 8;
   const v = fieldValue(path);
-  input.value = v === undefined ? "" : String(v);
+  const json = JSON_FIELDS.has(path);
+  if (json) input.size = 24;
+  input.value = v === undefined ? "" : (json ? JSON.stringify(v) : String(v));
   input.addEventListener("input", () => {
-    const value = parseInput(input.value);
-    if (path.startsWith("plant.true.modes")) ensureTrueModes();
+    let value = parseInput(input.value);
+    if (json) { try { value = JSON.parse(input.value); } catch (e) { value = input.value; } }
+    if (path.startsWith("plant.true.modes")) ensureModes("plant.true");
     else if (path.startsWith("plant.true.")) doc.plant.true = doc.plant.true || {};
     setPath(doc, path, value);
+    if (/^plant\.(K|Td|omega0|zeta0|modes)/.test(path)) refreshTrue();
     changed();
   });
   const msg = document.createElement("span");
@@ -111,6 +132,15 @@ function makeField(container, path, label, title) {
   lab.appendChild(input);
   container.appendChild(lab);
   container.appendChild(msg);
+}
+function refreshTrue() {
+  // true-plant keys left out of [plant.true] are the model's: show what they now are
+  document.querySelectorAll('input[data-path^="plant.true."]').forEach((input) => {
+    if (input === document.activeElement) return;
+    const v = fieldValue(input.dataset.path);
+    input.value = v === undefined ? "" : String(v);
+  });
+  if ((doc.plant.true || {}).modes === undefined) renderModes("plant.true");
 }
 function renderDesignParams() {
   const box = document.getElementById("design-params");
@@ -122,10 +152,10 @@ function renderDesignParams() {
     makeField(div, `design.${name}`, label, title);
   }
 }
-function renderModes() {
-  const box = document.getElementById("modes");
+function renderModes(base) {
+  const box = document.getElementById(base === "plant" ? "model-modes" : "modes");
   box.innerHTML = "";
-  trueModes().forEach((mode, i) => {
+  modesOf(base).forEach((mode, i) => {
     const fs = document.createElement("div");
     fs.className = "mode";
     const head = document.createElement("div");
@@ -134,16 +164,31 @@ function renderModes() {
     const rm = document.createElement("button");
     rm.type = "button";
     rm.textContent = "remove";
-    rm.addEventListener("click", () => { ensureTrueModes().splice(i, 1); renderModes(); changed(); });
+    rm.addEventListener("click", () => { ensureModes(base).splice(i, 1); renderModes(base); changed(); });
     head.appendChild(rm);
     fs.appendChild(head);
     for (const [key, label] of MODE_KEYS) {
       const div = document.createElement("div");
       fs.appendChild(div);
-      makeField(div, `plant.true.modes[${i + 1}].${key}`, label + (i + 1), "");
+      makeField(div, `${base}.modes[${i + 1}].${key}`, label + (i + 1), "");
     }
     box.appendChild(fs);
   });
+}
+function addMode(base) {
+  const modes = ensureModes(base);
+  const last = modes[modes.length - 1];
+  const w0 = base === "plant" ? doc.plant.omega0 : trueValue("omega0");
+  const start = last ? last.omega * 1.3 : w0 * 1.2;
+  modes.push({ omega_tilde: start, zeta_tilde: 0.2, omega: start * 1.1, zeta: 0.05 });
+  renderModes(base);
+  changed();
+}
+function renderR0() {
+  const sel = document.getElementById("r0hat");
+  const v = (doc.controller || {}).R0_hat;
+  sel.querySelector("option[value=table]").hidden = typeof v !== "object" || v === null;
+  sel.value = v === undefined ? "plant" : (typeof v === "object" ? "table" : v);
 }
 function renderControls() {
   document.getElementById("kind").value = doc.design.kind;
@@ -152,7 +197,9 @@ function renderControls() {
     const [label, title] = LABELS[div.dataset.field];
     makeField(div, div.dataset.field, label, title);
   });
-  renderModes();
+  renderModes("plant.true");
+  renderModes("plant");
+  renderR0();
   const vm = (doc.analysis || {}).vm_map;
   const c = doc.controller || {};
   const Khat = c.K_hat ?? doc.plant.K;
@@ -210,15 +257,17 @@ function withoutSweeps(d, keep) {
 // ------------------------------------------------------------------ updates
 let inflight = false;
 let pendingSince = null;
-let marginsTimer = null;
 let marginsSeq = 0;
+
+let lastChange = null;
 
 function changed() {
   writeHash();
   const now = performance.now();
+  lastChange = now;
+  document.getElementById("margins").dataset.state = "stale";
   if (inflight) { if (pendingSince === null) pendingSince = now; return; }
   update(now);
-  scheduleMargins();
 }
 async function update(started) {
   inflight = true;
@@ -226,14 +275,17 @@ async function update(started) {
   try {
     const r = await post("/api/live", body);
     if (r.ok) {
+      const fetched = performance.now();
       clearIssues();
       live = r.data;
       await drawLive();
+      window.smithpred.phases.push({ fetch: fetched - started, draw: performance.now() - fetched });
       const ms = performance.now() - started;
       window.smithpred.renders.push(ms);
       window.smithpred.lastRenderMs = ms;
       setStatus(`plots in ${ms.toFixed(0)} ms`, "ok");
       showWarnings(live.warnings);
+      if (pendingSince === null) updateMargins();  // after the plots: they need not share the CPU
     } else if (r.status === 422) {
       showIssues(r.data.issues);
       setStatus("invalid value: see the marked field", "bad");
@@ -246,23 +298,19 @@ async function update(started) {
       const since = pendingSince;
       pendingSince = null;
       update(since);
-      scheduleMargins();
     }
   }
 }
-function scheduleMargins() {
-  document.getElementById("margins").dataset.state = "stale";
-  clearTimeout(marginsTimer);
-  marginsTimer = setTimeout(updateMargins, 120);
-}
 async function updateMargins() {
   const seq = ++marginsSeq;
+  const since = lastChange;
   const r = await post("/api/margins", JSON.stringify({ arm: withoutSweeps(doc) }));
   if (seq !== marginsSeq) return;
   const table = document.getElementById("margins");
   if (!r.ok) { table.dataset.state = "invalid"; return; }
   drawMargins(r.data.margins);
   table.dataset.state = "fresh";
+  window.smithpred.margins.push(performance.now() - since);
   window.smithpred.marginsUpdates += 1;
 }
 function showWarnings(list) {
@@ -502,12 +550,14 @@ async function start() {
     renderDesignParams();
     changed();
   });
-  document.getElementById("add-mode").addEventListener("click", () => {
-    const modes = ensureTrueModes();
-    const last = modes[modes.length - 1];
-    const base = last ? last.omega * 1.3 : trueValue("omega0") * 1.2;
-    modes.push({ omega_tilde: base, zeta_tilde: 0.2, omega: base * 1.1, zeta: 0.05 });
-    renderModes();
+  document.getElementById("add-mode").addEventListener("click", () => addMode("plant.true"));
+  document.getElementById("add-model-mode").addEventListener("click", () => addMode("plant"));
+  let r0table = (doc.controller || {}).R0_hat;
+  document.getElementById("r0hat").addEventListener("change", (ev) => {
+    doc.controller = doc.controller || {};
+    const cur = doc.controller.R0_hat;
+    if (typeof cur === "object" && cur !== null) r0table = cur;
+    doc.controller.R0_hat = ev.target.value === "table" ? r0table : ev.target.value;
     changed();
   });
   document.getElementById("download").addEventListener("click", download);

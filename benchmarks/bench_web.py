@@ -1,0 +1,136 @@
+"""Latency of the designer in the browser (``smithpred serve``), measured in Debian's Chromium:
+a parameter change → every live plot redrawn (goal: p95 ≤ 150 ms), and → the exact margins
+table updated; against what a user does without it (edit the file, rerun the CLI)."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import socket
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+import tomllib
+import urllib.request
+from pathlib import Path
+
+import numpy as np
+
+CHROMIUM = "/usr/bin/chromium"
+ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+        "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+CHANGES = 40
+
+
+def _server(app):
+    import uvicorn
+
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        port = probe.getsockname()[1]
+    srv = uvicorn.Server(uvicorn.Config(app, host="127.0.0.1", port=port, log_level="warning"))
+    thread = threading.Thread(target=srv.run, daemon=True)
+    thread.start()
+    while not srv.started:
+        time.sleep(0.05)
+    return srv, thread, f"http://127.0.0.1:{port}"
+
+
+def _browser_latency(url: str) -> tuple[np.ndarray, np.ndarray]:
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as pw:
+        browser = pw.chromium.launch(executable_path=CHROMIUM, args=ARGS)
+        page = browser.new_page(viewport={"width": 1400, "height": 1000})
+        page.goto(url)
+        page.wait_for_function("window.smithpred.marginsUpdates > 0", timeout=120_000)
+        for i in range(CHANGES + 3):  # the first three warm the browser and the server
+            renders = page.evaluate("window.smithpred.renders.length")
+            updates = page.evaluate("window.smithpred.marginsUpdates")
+            page.fill('input[data-path="controller.K_hat"]', f"{20.0 + 0.25 * (i % 9):g}")
+            page.wait_for_function(f"window.smithpred.renders.length > {renders} && "
+                                   f"window.smithpred.marginsUpdates > {updates}",
+                                   timeout=120_000)
+        renders = np.array(page.evaluate("window.smithpred.renders"))[-CHANGES:]
+        margins = np.array(page.evaluate("window.smithpred.margins"))[-CHANGES:]
+        browser.close()
+    return renders, margins
+
+
+def _api_round_trip(url: str, document: dict, n: int = 20) -> np.ndarray:
+    body = json.dumps({"arm": document}).encode()
+    times = []
+    for _ in range(n):
+        req = urllib.request.Request(url + "/api/live", data=body,
+                                     headers={"Content-Type": "application/json"})
+        t0 = time.perf_counter()
+        with urllib.request.urlopen(req) as r:
+            r.read()
+        times.append(time.perf_counter() - t0)
+    return np.array(times) * 1e3
+
+
+def _cli_round_trip(document: dict) -> float:
+    """Edit-and-rerun without the designer: ``smithpred simulate`` + ``analyze`` of the file."""
+    from smithpred.config import arm_toml
+
+    doc = json.loads(json.dumps(document))
+    doc["analysis"].pop("vm_map", None)
+    doc["analysis"].pop("robustness", None)
+    exe = shutil.which("smithpred") or str(Path(sys.executable).with_name("smithpred"))
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "arm.toml"
+        path.write_text(arm_toml(doc), encoding="utf-8")
+        best = np.inf
+        for _ in range(2):
+            t0 = time.perf_counter()
+            for cmd in (["simulate", str(path), "--out", tmp], ["analyze", str(path), "--out",
+                                                                 tmp]):
+                subprocess.run([exe, *cmd], check=True, capture_output=True)
+            best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def main() -> str:
+    from smithpred.config import EXAMPLE_TOML
+    from smithpred.web.app import create_app
+
+    document = tomllib.loads(EXAMPLE_TOML)
+    srv, thread, url = _server(create_app(document))
+    try:
+        api = _api_round_trip(url, document)
+        renders, margins = _browser_latency(url)
+    finally:
+        srv.should_exit = True
+        thread.join(timeout=10)
+    cli = _cli_round_trip(document)
+
+    def stats(x: np.ndarray) -> str:
+        return f"{np.median(x):.0f} | {np.percentile(x, 95):.0f} | {x.max():.0f}"
+
+    p95 = np.percentile(renders, 95)
+    text = "\n".join([
+        "## Designer in the browser (smithpred serve)",
+        "",
+        f"Example arm (design 2.3.3, 600 frequencies, 20 s at dt = 0.01), {CHANGES} changes of "
+        "K̂ typed into the page in headless Chromium; times from the input event (ms).",
+        "",
+        "| what | median | p95 | max |",
+        "|---|---|---|---|",
+        f"| change → all four live plots redrawn (goal p95 ≤ 150 ms) | {stats(renders)} |",
+        f"| change → exact margins table updated (120 ms debounce included) | "
+        f"{stats(margins)} |",
+        f"| `/api/live` round trip alone (Python client) | {stats(api)} |",
+        "",
+        f"Goal {'met' if p95 <= 150 else 'NOT met'} (p95 {p95:.0f} ms). Without the designer "
+        f"(edit the file, rerun `smithpred simulate` and `smithpred analyze` without the "
+        f"sweeps): {cli:.1f} s per change.",
+    ])
+    print(text)
+    return text
+
+
+if __name__ == "__main__":
+    main()
