@@ -74,9 +74,9 @@ def browser():
         b.close()
 
 
-def open_designer(browser, url):
-    """A page at ``url`` once its plots and margins are drawn; its console errors and uncaught
-    exceptions are collected in ``page.errors``."""
+def open_designer(browser, url, margins=True):
+    """A page at ``url`` once its plots (and ``margins``) are drawn; its console errors and
+    uncaught exceptions are collected in ``page.errors``."""
     context = browser.new_context(accept_downloads=True, viewport={"width": 1400, "height": 1000})
     pg = context.new_page()
     pg.errors = []
@@ -85,7 +85,8 @@ def open_designer(browser, url):
     pg.goto(url)
     pg.wait_for_function("window.smithpred && window.smithpred.renders.length > 0",
                          timeout=60_000)
-    pg.wait_for_selector("#margins[data-state=fresh]", timeout=60_000)
+    if margins:
+        pg.wait_for_selector("#margins[data-state=fresh]", timeout=60_000)
     return pg
 
 

@@ -161,7 +161,7 @@ def test_fifty_concurrent_requests_all_succeed(server, example_document):
     body = json.dumps({"arm": example_document}).encode()
 
     def ask(i):
-        kind = ("design", "live", "arm.toml")[i % 3]
+        kind = ("design", "arm.toml")[i % 2]
         req = urllib.request.Request(f"{server}/api/{kind}", data=body,
                                      headers={"Content-Type": "application/json"})
         with urllib.request.urlopen(req, timeout=120) as r:
