@@ -19,6 +19,8 @@ from smithpred.cli import main  # noqa: E402
 from smithpred.config import arm_toml  # noqa: E402
 from smithpred.web.app import MAX_BODY_BYTES  # noqa: E402
 
+JSON = {"Content-Type": "application/json"}
+
 
 @pytest.fixture(scope="module")
 def client(app):
@@ -131,7 +133,7 @@ def test_bad_value_is_422_with_the_cli_message(client, example_document, endpoin
     (b'{"arm": {"plant": {"K": "abc"}}}', 'plant.K = "abc": must be a finite number'),
 ])
 def test_malformed_bodies_are_422_never_500(client, body, text):
-    r = client.post("/api/design", content=body)
+    r = client.post("/api/design", content=body, headers=JSON)
     assert r.status_code == 422
     assert any(text in i["text"] for i in r.json()["issues"])
 
@@ -145,8 +147,22 @@ def test_work_is_bounded_as_in_the_cli(client, example_document):
 
 
 def test_request_size_is_limited(client):
-    r = client.post("/api/design", content=b" " * (MAX_BODY_BYTES + 1))
+    r = client.post("/api/design", content=b" " * (MAX_BODY_BYTES + 1), headers=JSON)
     assert r.status_code == 413
+
+
+def test_only_json_bodies_are_read(client, example_document):
+    body = json.dumps({"arm": example_document})
+    r = client.post("/api/design", content=body, headers={"Content-Type": "text/plain"})
+    assert r.status_code == 415
+
+
+def test_loopback_server_answers_only_loopback_host_names(start_document):
+    from smithpred.web.app import create_app
+
+    local = TestClient(create_app(start_document, allowed_hosts=["127.0.0.1", "localhost"]))
+    assert local.get("http://127.0.0.1/api/health").status_code == 200
+    assert local.get("http://evil.example/api/health").status_code == 400
 
 
 def test_only_the_fixed_assets_are_served(client):
@@ -184,4 +200,6 @@ def test_serve_refuses_a_busy_port_and_a_bad_file(tmp_path, capsys):
     bad.write_text("[plant]\nK = -1\n", encoding="utf-8")
     assert main(["serve", str(bad), "--no-browser"]) == 2
     assert "plant.K = -1: must be > 0" in capsys.readouterr().err
-    assert main(["serve", "--port", "70000", "--no-browser"]) == 2
+    assert main(["serve", "--host", "0.0.0.0", "--port", "70000", "--no-browser"]) == 2
+    err = capsys.readouterr().err
+    assert "warning: listening on 0.0.0.0" in err and "--port 70000: must be in 1..65535" in err

@@ -1,7 +1,7 @@
 """``smithpred serve [arm.toml] [--port 8765] [--host 127.0.0.1] [--no-browser]``: the designer
 in the browser (:mod:`smithpred.web`, needs the ``web`` extra).
 
-The page opens at the given arm file (read once at start; the example arm when none is given)
+The page opens at the given arm file (read at start; the example arm when none is given)
 and never writes files: "Download arm.toml" hands the session's file to the browser. The server
 listens on the loopback address unless ``--host`` says otherwise (then it warns: anyone who can
 reach that address can use it).
@@ -63,14 +63,16 @@ def run(args: argparse.Namespace) -> int:
         print(f"smithpred serve: error: {exc.name or exc} is missing; install the web extra: "
               "pip install 'smithpred[web]'", file=sys.stderr)
         return 2
+    host = args.host or "127.0.0.1"
+    loopback = host in _LOOPBACK
+    if not loopback:
+        print(f"smithpred serve: warning: listening on {host}: anyone who can reach this "
+              "address can use the designer (no authentication)", file=sys.stderr)
     if not 0 < args.port < 65536:
         print(f"smithpred serve: error: --port {args.port}: must be in 1..65535", file=sys.stderr)
         return 2
-    host = args.host or "127.0.0.1"
-    if args.host is not None and host not in _LOOPBACK:
-        print(f"smithpred serve: warning: listening on {host}: anyone who can reach this "
-              "address can use the designer (no authentication)", file=sys.stderr)
-    app = create_app(_document(args.file))
+    app = create_app(_document(args.file),
+                     allowed_hosts=[*_LOOPBACK, "[::1]"] if loopback else None)
     problem = _port_free(host, args.port)
     if problem:
         print(f"smithpred serve: error: cannot listen on {host}:{args.port} ({problem}); "

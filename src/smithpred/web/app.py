@@ -25,6 +25,7 @@ from typing import Any
 
 import anyio
 from fastapi import FastAPI, Request
+from fastapi.middleware.trustedhost import TrustedHostMiddleware
 from fastapi.responses import (
     FileResponse,
     JSONResponse,
@@ -79,6 +80,9 @@ def _error(status: int, issues: list[Issue] | tuple[Issue, ...]) -> JSONResponse
 
 async def _document(request: Request) -> Any:
     """The ``arm`` of a ``{"arm": {...}}`` body (size-limited, parsed without eval)."""
+    kind = request.headers.get("content-type", "").split(";")[0].strip().lower()
+    if kind != "application/json":  # also makes a browser ask before a cross-site request
+        raise _BadRequest(415, [Issue("", "the body must be application/json")])
     declared = request.headers.get("content-length")
     if declared is not None and (not declared.isdigit() or int(declared) > MAX_BODY_BYTES):
         raise _BadRequest(413, [Issue("", f"request body over {MAX_BODY_BYTES} bytes")])
@@ -139,7 +143,7 @@ def _live(document: Any) -> Any:
     return _computed("simulation", lambda: live_report(setup))
 
 
-def create_app(document: Any) -> FastAPI:
+def create_app(document: Any, allowed_hosts: list[str] | None = None) -> FastAPI:
     """The application, starting the page at the arm document ``document``.
 
     Parameters
@@ -147,6 +151,9 @@ def create_app(document: Any) -> FastAPI:
     document : dict
         The arm document the page opens with (e.g. ``tomllib.loads`` of the arm file the
         server was started with); validated here.
+    allowed_hosts : list of str, optional
+        The only ``Host`` headers answered (e.g. the loopback names, against DNS rebinding);
+        default: any.
 
     Raises
     ------
@@ -166,6 +173,8 @@ def create_app(document: Any) -> FastAPI:
 
     parse_document(document, SOURCE)
     app = FastAPI(title="smithpred designer", docs_url=None, redoc_url=None, openapi_url=None)
+    if allowed_hosts is not None:
+        app.add_middleware(TrustedHostMiddleware, allowed_hosts=allowed_hosts)
     slots = threading.BoundedSemaphore(WORKERS)
 
     def bounded(compute: Callable[[Any], Any], document: Any) -> Any:
