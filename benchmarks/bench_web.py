@@ -94,6 +94,16 @@ def _cli_round_trip(document: dict) -> float:
 
 
 def main() -> str:
+    import importlib.util
+
+    missing = [name for name in ("fastapi", "uvicorn", "plotly", "playwright")
+               if importlib.util.find_spec(name) is None]
+    if missing or not Path(CHROMIUM).exists():
+        text = ("## Designer in the browser (smithpred serve)\n\nNot measured: needs "
+                + ", ".join(missing + ([] if Path(CHROMIUM).exists() else [CHROMIUM]))
+                + " (`pip install -e '.[webtest]'`, `apt-get install chromium`).")
+        print(text)
+        return text
     from smithpred.config import EXAMPLE_TOML
     from smithpred.web.app import create_app
 

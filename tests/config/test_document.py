@@ -5,7 +5,7 @@ import math
 import tomllib
 
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from smithpred.config import EXAMPLE_TOML, ConfigError, arm_toml, parse_config, parse_document
@@ -21,6 +21,8 @@ documents = st.dictionaries(keys, st.dictionaries(keys, values, max_size=4), max
 
 @settings(max_examples=150, deadline=None)
 @given(documents)
+@example({"0": {"0\n": {}, "0": False}})  # a key ending in a newline is not a bare key
+@example({"a b": {"c.d": [{"e": 1}], "": {"f": [1, "x"]}}})
 def test_any_document_round_trips_through_tomllib(doc):
     assert tomllib.loads(arm_toml(doc)) == doc
 

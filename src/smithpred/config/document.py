@@ -41,7 +41,7 @@ class _Unwritable(Exception):
 def _key(key: Any, path: str) -> str:
     if not isinstance(key, str):
         raise _Unwritable(path, f"keys must be strings, not {type(key).__name__}")
-    return key if _BARE_KEY.match(key) else _string(key, path)
+    return key if _BARE_KEY.fullmatch(key) else _string(key, path)
 
 
 def _join(path: str, key: str) -> str:

@@ -123,7 +123,8 @@ def _margins_only(document: Any) -> Any:
 
 
 def _design(document: Any) -> Any:
-    return design_report(_setup(document))
+    setup = _setup(document)
+    return _computed("controller", lambda: design_report(setup))
 
 
 def _simulate(document: Any) -> Any:

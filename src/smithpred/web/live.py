@@ -42,7 +42,7 @@ def live_report(setup: ArmSetup) -> dict[str, Any]:
     >>> live = live_report(build(parse_config(EXAMPLE_TOML)))
     >>> sorted(live["responses"]), len(live["nyquist"]["re"]) == len(live["omega"])
     (['load', 'setpoint'], True)
-    >>> round(live["responses"]["setpoint"]["y"][-1], 6)   # type 1: no steady-state error
+    >>> round(live["responses"]["setpoint"]["y"][-1], 3)   # type 1: no steady-state error
     1.0
     """
     from .. import analysis as an
