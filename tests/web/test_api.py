@@ -4,6 +4,9 @@ the same file, the CLI's path-named messages as HTTP 422, bounded requests."""
 import copy
 import json
 import socket
+import subprocess
+import sys
+import time
 import tomllib
 import urllib.request
 from concurrent.futures import ThreadPoolExecutor
@@ -187,6 +190,33 @@ def test_fifty_concurrent_requests_all_succeed(server, example_document):
         answers = list(pool.map(ask, range(50)))
     assert [status for status, _ in answers] == [200] * 50
     assert all(size > 0 for _, size in answers)
+
+
+def test_serve_command_serves_the_given_file(tmp_path, start_document):
+    """``smithpred serve FILE --no-browser`` on a free port answers with that file's arm."""
+    path = tmp_path / "my_arm.toml"
+    path.write_text(arm_toml(start_document), encoding="utf-8")
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        port = probe.getsockname()[1]
+    proc = subprocess.Popen([sys.executable, "-m", "smithpred", "serve", str(path), "--port",
+                             str(port), "--no-browser"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 60
+        while True:
+            try:
+                with urllib.request.urlopen(f"http://127.0.0.1:{port}/api/arm", timeout=5) as r:
+                    assert json.load(r) == {"arm": start_document}
+                break
+            except OSError:
+                assert proc.poll() is None, proc.stderr.read()
+                assert time.monotonic() < deadline, "smithpred serve did not start"
+                time.sleep(0.2)
+    finally:
+        proc.terminate()
+        out, _ = proc.communicate(timeout=30)
+    assert f"smithpred designer at http://127.0.0.1:{port}/" in out
 
 
 def test_serve_refuses_a_busy_port_and_a_bad_file(tmp_path, capsys):
