@@ -2,8 +2,9 @@
 responses (velocity y and torque u, exact-delay simulation), |T_yd(jω)| (3.2.2) and the Nyquist
 curve of G = P·Cv (3.3) with the true plant, on the arm file's own time and frequency grids.
 
-The margins are not here: the page takes them from ``/api/analyze`` (the CLI's ``analyze``
-code path), so every number in its margins table is the CLI's.
+The margins are not here: the page takes them from ``/api/margins``, which is ``/api/analyze``
+(the CLI's ``analyze`` code path) without the sweeps, so every number in its margins table is
+the CLI's.
 """
 
 from __future__ import annotations
