@@ -5,6 +5,7 @@ table updated; against what a user does without it (edit the file, rerun the CLI
 from __future__ import annotations
 
 import json
+import os
 import shutil
 import socket
 import subprocess
@@ -62,14 +63,14 @@ def _browser_latency(url: str) -> tuple[np.ndarray, np.ndarray]:
 def _api_round_trip(url: str, document: dict, n: int = 20) -> np.ndarray:
     body = json.dumps({"arm": document}).encode()
     times = []
-    for _ in range(n):
+    for _ in range(n + 2):  # the first two compile the simulation kernel and warm the server
         req = urllib.request.Request(url + "/api/live", data=body,
                                      headers={"Content-Type": "application/json"})
         t0 = time.perf_counter()
         with urllib.request.urlopen(req) as r:
             r.read()
         times.append(time.perf_counter() - t0)
-    return np.array(times) * 1e3
+    return np.array(times[2:]) * 1e3
 
 
 def _cli_round_trip(document: dict) -> float:
@@ -109,6 +110,7 @@ def main() -> str:
 
     document = tomllib.loads(EXAMPLE_TOML)
     srv, thread, url = _server(create_app(document))
+    load = os.getloadavg()[0]
     try:
         api = _api_round_trip(url, document)
         renders, margins = _browser_latency(url)
@@ -116,6 +118,7 @@ def main() -> str:
         srv.should_exit = True
         thread.join(timeout=10)
     cli = _cli_round_trip(document)
+    load = max(load, os.getloadavg()[0])
 
     def stats(x: np.ndarray) -> str:
         return f"{np.median(x):.0f} | {np.percentile(x, 95):.0f} | {x.max():.0f}"
@@ -130,7 +133,7 @@ def main() -> str:
         "| what | median | p95 | max |",
         "|---|---|---|---|",
         f"| change → all four live plots redrawn (goal p95 ≤ 150 ms) | {stats(renders)} |",
-        f"| change → exact margins table updated (120 ms debounce included) | "
+        f"| change → exact margins table updated (asked for once the plots are drawn) | "
         f"{stats(margins)} |",
         f"| `/api/live` round trip alone (Python client) | {stats(api)} |",
         "",
