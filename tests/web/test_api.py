@@ -149,6 +149,24 @@ def test_work_is_bounded_as_in_the_cli(client, example_document):
     assert r.json()["issues"][0]["path"] == "simulation.dt"
 
 
+def test_sweeps_past_the_limits_are_refused_before_they_start(client, example_document):
+    doc = copy.deepcopy(example_document)
+    doc["analysis"]["vm_map"]["K"]["points"] = 10_000
+    doc["analysis"]["vm_map"]["Td"]["points"] = 10_000
+    r = client.post("/api/analyze", json={"arm": doc})
+    assert r.status_code == 422
+    (issue,) = r.json()["issues"]
+    assert issue["text"] == ("analysis.vm_map = '10000 x 10000': would need about 1e+08 grid "
+                             "points, above the limit of 1e+07 grid points (smithpred.Limits); "
+                             "use fewer K or Td points")
+    doc = copy.deepcopy(example_document)
+    del doc["analysis"]["vm_map"]
+    doc["plant"]["modes"] *= 5  # 24 uncertain parameters: 2^24 corners
+    r = client.post("/api/analyze/stream", json={"arm": doc})
+    (issue,) = json.loads(r.text.splitlines()[-1])["issues"]
+    assert issue["path"] == "plant.uncertainty" and "corner plants" in issue["text"]
+
+
 def test_request_size_is_limited(client):
     r = client.post("/api/design", content=b" " * (MAX_BODY_BYTES + 1), headers=JSON)
     assert r.status_code == 413

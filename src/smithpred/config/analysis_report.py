@@ -20,7 +20,8 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import SmithPredError
+from ..errors import SmithPredError, WorkLimitError
+from ..limits import DEFAULT_LIMITS, Limits, check_work
 from .build import ArmSetup
 from .jsonout import number_json
 from .reader import ConfigError, Issue
@@ -102,7 +103,28 @@ def robustness_json(family: Any, rob: Any) -> dict[str, Any]:
     }
 
 
-def analyse(setup: ArmSetup, progress: ProgressFactory | None = None) -> dict[str, Any]:
+def _check_work(setup: ArmSetup, limits: Limits) -> None:
+    """Refuse a VM map or a corner family past the limits before anything is computed."""
+    cfg = setup.config
+    try:
+        if cfg.analysis.vm_map_K is not None:
+            nK, nTd = len(cfg.analysis.vm_map_K), len(cfg.analysis.vm_map_Td)
+            check_work("analysis.vm_map", f"{nK} x {nTd}", nK * nTd, limits.max_grid_points,
+                       "grid points", "use fewer K or Td points")
+        if "corners" in cfg.analysis.families:
+            varied = sum(1 for v in cfg.uncertainty.relative.values() if v > 0)
+            check_work("plant.uncertainty", f"{varied} uncertain parameters", 2.0**varied,
+                       limits.max_family_size, "corner plants",
+                       "give fewer parameters an uncertainty, or use monte_carlo")
+    except WorkLimitError as exc:  # the error's text already reads "key = value: ..."
+        head = f"{exc.name} = "
+        text = str(exc)
+        value, _, message = text[len(head):].partition(": ")
+        raise ConfigError(cfg.source, [Issue(exc.name, message, value)]) from None
+
+
+def analyse(setup: ArmSetup, progress: ProgressFactory | None = None, *,
+            limits: Limits | None = None) -> dict[str, Any]:
     """Margins, Nyquist data, |T_yd|, the VM map and the robustness verdicts of an arm file
     (nothing written; arrays stay numpy arrays).
 
@@ -113,6 +135,14 @@ def analyse(setup: ArmSetup, progress: ProgressFactory | None = None) -> dict[st
     progress : callable, optional
         ``progress(label)`` returns a ``callback(done, total)`` told of each finished chunk of
         the VM map (label ``"VM map"``) and of each family's sweep (label: the family).
+    limits : Limits, optional
+        Bounds on the VM map's grid points and on the number of corner plants (default
+        :data:`smithpred.limits.DEFAULT_LIMITS`).
+
+    Raises
+    ------
+    ConfigError
+        If the VM map or the corner family is over the limits (named by its arm-file key).
 
     Examples
     --------
@@ -124,6 +154,7 @@ def analyse(setup: ArmSetup, progress: ProgressFactory | None = None) -> dict[st
     """
     from .. import analysis as an
 
+    _check_work(setup, DEFAULT_LIMITS if limits is None else limits)
     progress = progress or _silent
     cfg = setup.config
     omega = np.asarray(cfg.analysis.frequencies)
