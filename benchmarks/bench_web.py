@@ -128,7 +128,9 @@ def main() -> str:
         "## Designer in the browser (smithpred serve)",
         "",
         f"Example arm (design 2.3.3, 600 frequencies, 20 s at dt = 0.01), {CHANGES} changes of "
-        "K̂ typed into the page in headless Chromium; times from the input event (ms).",
+        "K̂ typed into the page in headless Chromium; times from the input event (ms). "
+        f"Load average during the run: {load:.1f} on {os.cpu_count()} cores (other jobs "
+        "included).",
         "",
         "| what | median | p95 | max |",
         "|---|---|---|---|",
