@@ -94,6 +94,22 @@ def _cli_round_trip(document: dict) -> float:
     return best
 
 
+def _margins_time(document: dict) -> float:
+    """Best of 3 of ``margins(P·Cv)`` (ms): a yardstick of how busy the machine was, to set
+    against bench_analysis's figure for the same call."""
+    import smithpred as sp
+    from smithpred.config import build, parse_document
+
+    setup = build(parse_document(document))
+    G = sp.loop_gain(setup.true_plant, setup.controller)
+    best = np.inf
+    for _ in range(3):
+        t0 = time.perf_counter()
+        sp.margins(G)
+        best = min(best, time.perf_counter() - t0)
+    return best * 1e3
+
+
 def main() -> str:
     import importlib.util
 
@@ -119,6 +135,7 @@ def main() -> str:
         thread.join(timeout=10)
     cli = _cli_round_trip(document)
     load = max(load, os.getloadavg()[0])
+    t_margins = _margins_time(document)
 
     def stats(x: np.ndarray) -> str:
         return f"{np.median(x):.0f} | {np.percentile(x, 95):.0f} | {x.max():.0f}"
@@ -141,7 +158,8 @@ def main() -> str:
         "",
         f"Goal {'met' if p95 <= 150 else 'NOT met'} (p95 {p95:.0f} ms). Without the designer "
         f"(edit the file, rerun `smithpred simulate` and `smithpred analyze` without the "
-        f"sweeps): {cli:.1f} s per change.",
+        f"sweeps): {cli:.1f} s per change. Yardstick: `margins(P·Cv)` took {t_margins:.0f} ms "
+        "in this run (see the robustness table for the same call on a quieter machine).",
     ])
     print(text)
     return text
