@@ -39,7 +39,7 @@ def _server(app):
     return srv, thread, f"http://127.0.0.1:{port}"
 
 
-def _browser_latency(url: str) -> tuple[np.ndarray, np.ndarray]:
+def _browser_latency(url: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     from playwright.sync_api import sync_playwright
 
     with sync_playwright() as pw:
@@ -56,8 +56,11 @@ def _browser_latency(url: str) -> tuple[np.ndarray, np.ndarray]:
                                    timeout=120_000)
         renders = np.array(page.evaluate("window.smithpred.renders"))[-CHANGES:]
         margins = np.array(page.evaluate("window.smithpred.margins"))[-CHANGES:]
+        phases = page.evaluate("window.smithpred.phases")[-CHANGES:]
         browser.close()
-    return renders, margins
+    fetch = np.array([p["fetch"] for p in phases])
+    draw = np.array([p["draw"] for p in phases])
+    return renders, margins, fetch, draw
 
 
 def _api_round_trip(url: str, document: dict, n: int = 20) -> np.ndarray:
@@ -129,7 +132,7 @@ def main() -> str:
     load = os.getloadavg()[0]
     try:
         api = _api_round_trip(url, document)
-        renders, margins = _browser_latency(url)
+        renders, margins, fetch, draw = _browser_latency(url)
     finally:
         srv.should_exit = True
         thread.join(timeout=10)
@@ -152,6 +155,8 @@ def main() -> str:
         "| what | median | p95 | max |",
         "|---|---|---|---|",
         f"| change → all four live plots redrawn (goal p95 ≤ 150 ms) | {stats(renders)} |",
+        f"| of which: `/api/live` answered (fetch) | {stats(fetch)} |",
+        f"| of which: Plotly.react of the four plots | {stats(draw)} |",
         f"| change → exact margins table updated (asked for once the plots are drawn) | "
         f"{stats(margins)} |",
         f"| `/api/live` round trip alone (Python client) | {stats(api)} |",
