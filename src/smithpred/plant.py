@@ -17,8 +17,9 @@ import warnings
 from dataclasses import dataclass, replace
 from typing import Any, NamedTuple
 
-from ._checks import positive as _positive
-from ._checks import real_number as _real
+from ._checks import MAX_PHYSICAL
+from ._checks import positive as _checked_positive
+from ._checks import real_number as _checked_real
 from .errors import InvalidParameterError, ModellingAssumptionWarning
 from .lti import DelayLTI, delay, series, tf
 
@@ -36,6 +37,14 @@ class FlexibleMode(NamedTuple):
 
 
 
+
+
+def _positive(name: str, value: Any) -> float:
+    return _checked_positive(name, value, max_abs=MAX_PHYSICAL)
+
+
+def _real(name: str, value: Any) -> float:
+    return _checked_real(name, value, max_abs=MAX_PHYSICAL)
 
 
 def _damping(name: str, value: Any) -> float:

@@ -25,13 +25,12 @@ when both paths are the same object (u = C (r_f − y)) and two blocks only as a
 
 from __future__ import annotations
 
-import math
 import warnings
 from dataclasses import dataclass
 from functools import cached_property
 from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
-from .._checks import nonnegative
+from .._checks import MAX_PHYSICAL, nonnegative, positive
 from ..errors import InvalidParameterError, InvalidSystemError, ModellingAssumptionWarning
 from ..lti import DelayLTI, as_delay_lti, connect, delay, feedback, gain, hstack, series, tf
 from ..plant import FlexibleArm
@@ -132,25 +131,15 @@ class SmithPredictor:
         design = self.design_or_C0 if isinstance(self.design_or_C0, VelocityDesign) else None
         if design is None:
             _c0_tf(self.design_or_C0)
-        try:
-            k = float(self.K_hat)
-        except (TypeError, ValueError) as exc:
-            raise InvalidParameterError("K_hat", self.K_hat, "must be a real number > 0") from exc
-        if not math.isfinite(k) or k <= 0:
-            raise InvalidParameterError("K_hat", self.K_hat, "must be finite and > 0")
-        object.__setattr__(self, "K_hat", k)
+        object.__setattr__(self, "K_hat", positive("K_hat", self.K_hat, max_abs=MAX_PHYSICAL))
         if self.Td_hat is None:
             if design is None:
                 raise InvalidParameterError(
                     "Td_hat", None, "is required when C0 is given directly (no design has it)"
                 )
             object.__setattr__(self, "Td_hat", design.Td_hat)
-        try:
-            td = float(self.Td_hat)
-        except (TypeError, ValueError) as exc:
-            raise InvalidParameterError("Td_hat", self.Td_hat, "must be a number >= 0") from exc
-        if not math.isfinite(td) or td < 0:
-            raise InvalidParameterError("Td_hat", self.Td_hat, "must be finite and >= 0 seconds")
+        td = nonnegative("Td_hat", self.Td_hat, "must be finite and >= 0 seconds",
+                         max_abs=MAX_PHYSICAL)
         object.__setattr__(self, "Td_hat", td)
         if design is not None and abs(td - design.Td_hat) > 1e-12 * max(1.0, td):
             warnings.warn(

@@ -20,9 +20,9 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .._checks import positive
-from .._checks import real_number as _real
+from .._checks import MAX_PHYSICAL, complex_array, integer, nonnegative, positive
 from ..errors import IllConditionedError, InvalidParameterError
+from ..limits import DEFAULT_LIMITS, Limits, check_work
 from ..lti import DelayLTI, delay, series, tf
 from .interpolation import (
     RESIDUAL_LIMIT,
@@ -133,22 +133,20 @@ class VelocityDesign:
 
 
 def _check_td(Td_hat: Any) -> float:
-    t = _real("Td_hat", Td_hat)
-    if t < 0:
-        raise InvalidParameterError("Td_hat", Td_hat, "the delay estimate must be >= 0 seconds")
-    return t
+    return nonnegative("Td_hat", Td_hat, "the delay estimate must be >= 0 seconds",
+                       max_abs=MAX_PHYSICAL)
 
 
 def _check_type(system_type: Any) -> int:
-    if isinstance(system_type, bool) or not isinstance(system_type, (int, np.integer)) or \
-            system_type < 0:
+    return integer("system_type", system_type, minimum=0,
+                   allowed="must be an integer >= 0 (the number of poles of Cv at 0)")
+
+
+def _check_sinusoids(sinusoids: Any, name: str = "sinusoids") -> tuple[tuple[float, int], ...]:
+    if isinstance(sinusoids, str | bytes | Mapping):
         raise InvalidParameterError(
-            "system_type", system_type, "must be an integer >= 0 (the number of poles of Cv at 0)"
+            name, sinusoids, "must be a sequence of (omega, multiplicity) pairs"
         )
-    return int(system_type)
-
-
-def _check_sinusoids(sinusoids: Any) -> tuple[tuple[float, int], ...]:
     try:
         items = list(sinusoids)
     except TypeError as exc:
@@ -163,16 +161,13 @@ def _check_sinusoids(sinusoids: Any) -> tuple[tuple[float, int], ...]:
             raise InvalidParameterError(
                 f"sinusoids[{i}]", item, "each entry is a pair (omega, multiplicity), e.g. (1.5, 1)"
             ) from exc
-        w = _real(f"sinusoids[{i}].omega", omega)
-        if w <= 0:
-            raise InvalidParameterError(
-                f"sinusoids[{i}].omega", omega,
-                "must be > 0 (a constant disturbance is handled by system_type, not a sinusoid)",
-            )
-        if isinstance(mult, bool) or not isinstance(mult, (int, np.integer)) or mult < 1:
-            raise InvalidParameterError(
-                f"sinusoids[{i}].multiplicity", mult, "must be an integer >= 1"
-            )
+        where = name if name != "sinusoids" else f"sinusoids[{i}].omega"
+        w = positive(
+            where, omega,
+            "must be > 0 (a constant disturbance is handled by system_type, not a sinusoid)",
+            max_abs=MAX_PHYSICAL,
+        )
+        mult = integer(f"sinusoids[{i}].multiplicity", mult, minimum=1)
         for j, (w_prev, _) in enumerate(out):
             if abs(w - w_prev) <= 1e-14 * max(w, w_prev):
                 raise InvalidParameterError(
@@ -185,18 +180,13 @@ def _check_sinusoids(sinusoids: Any) -> tuple[tuple[float, int], ...]:
 
 
 def _check_free_poles(free_poles: Any, expected: int) -> np.ndarray:
-    try:
-        p = np.atleast_1d(np.asarray(free_poles, dtype=complex)).reshape(-1)
-    except (TypeError, ValueError) as exc:
-        raise InvalidParameterError("free_poles", free_poles, "must be complex numbers") from exc
+    p = np.atleast_1d(complex_array("free_poles", free_poles, ndim=(0, 1), max_abs=MAX_PHYSICAL))
     if p.size != expected:
         raise InvalidParameterError(
             "free_poles", free_poles,
             f"this design has {expected + 1} real interpolation equation(s), so it needs exactly "
             f"{expected} free pole(s) (deg D = r - 1); got {p.size}",
         )
-    if not np.all(np.isfinite(p)):
-        raise InvalidParameterError("free_poles", free_poles, "every pole must be finite")
     if np.any(p.real >= 0):
         raise InvalidParameterError(
             "free_poles", free_poles, "every free pole must lie in the open left half-plane "
@@ -231,7 +221,19 @@ def _design(Td_hat: float, a: float, system_type: int, sinusoids: tuple[tuple[fl
     import control
 
     conditions = interpolation_conditions(system_type, sinusoids)
-    N, cond = solve_numerator(a, Td_hat, D, conditions)
+    overflow = IllConditionedError(
+        f"the design overflows double precision (a = {a:g}, Td_hat = {Td_hat:g}, poles up to "
+        f"{float(np.max(np.abs(free_poles), initial=a)):.3g}, frequencies up to "
+        f"{max((w for w, _ in sinusoids), default=0.0):.3g} rad/s): a·Td_hat and the poles' "
+        "and frequencies' magnitudes must stay moderate"
+    )
+    try:
+        with np.errstate(all="ignore"):
+            N, cond = solve_numerator(a, Td_hat, D, conditions)
+    except np.linalg.LinAlgError:
+        raise overflow from None
+    if not (np.all(np.isfinite(N)) and np.all(np.isfinite(D))):
+        raise overflow
     Q = control.tf(N, D)
     C0 = c0_from_q(a, Q)
     design = VelocityDesign(
@@ -242,7 +244,8 @@ def _design(Td_hat: float, a: float, system_type: int, sinusoids: tuple[tuple[fl
         T0_real_zeros=_real_zeros(np.asarray(C0.num[0][0], float)),
         conditions=conditions, condition_number=cond, name=name,
     )
-    worst = design.verify().max_relative
+    with np.errstate(all="ignore"):
+        worst = design.verify().max_relative
     if not worst <= RESIDUAL_LIMIT:
         raise IllConditionedError(
             f"the solved design misses its interpolation conditions (relative residual "
@@ -258,6 +261,8 @@ def internal_model_design(
     system_type: int = 1,
     sinusoids: Sequence[tuple[float, int]] = (),
     free_poles: Sequence[complex] = (),
+    *,
+    limits: Limits | None = None,
 ) -> VelocityDesign:
     """General internal-model design of C0 for the Smith predictor (2.3), MATH.md §3.
 
@@ -277,6 +282,8 @@ def internal_model_design(
         r = system_type + 2·Σ multiplicities is the number of real equations (2.9).
         With r = 0 (type 0, no sinusoids) Q = 0 and C0 = a, kept unreduced as
         (a s + a²)/(s + a) so that T0's numerator and denominator keep their general form.
+    limits : smithpred.Limits, optional
+        ``max_design_order`` bounds r (default 40).
 
     Returns
     -------
@@ -305,6 +312,9 @@ def internal_model_design(
     system_type = _check_type(system_type)
     sinusoids = _check_sinusoids(sinusoids)
     r = number_of_equations(interpolation_conditions(system_type, sinusoids))
+    check_work("system_type + 2·sum(multiplicity)", r, r,
+               (DEFAULT_LIMITS if limits is None else limits).max_design_order,
+               "interpolation conditions", "lower the type or the multiplicities")
     poles = _check_free_poles(free_poles, max(r - 1, 0))
     D = np.real(np.poly(poles)) if poles.size else np.array([1.0])
     return _design(Td_hat, a, system_type, sinusoids, D, poles, "general")
@@ -313,14 +323,15 @@ def internal_model_design(
 
 
 def _positive(name: str, value: Any) -> float:
-    return positive(name, value, "must be > 0 (it places closed-loop poles)")
+    return positive(name, value, "must be > 0 (it places closed-loop poles)",
+                    max_abs=MAX_PHYSICAL)
 
 
 def _preset(Td_hat: Any, a: Any, system_type: int, sinusoids: Any, D: np.ndarray,
             name: str) -> VelocityDesign:
     a = check_a(a)
     Td_hat = _check_td(Td_hat)
-    sinusoids = _check_sinusoids(sinusoids)
+    sinusoids = _check_sinusoids(sinusoids, "omega_d")
     return _design(Td_hat, a, system_type, sinusoids, D, np.roots(D).astype(complex), name)
 
 

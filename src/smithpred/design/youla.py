@@ -11,12 +11,12 @@ Then s + C0 = (s + a)²/(s + a − Q), so with Q = N/D the loop 1/(1 + C0/s) has
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .._checks import MAX_PHYSICAL, positive
 from ..errors import InvalidParameterError, InvalidSystemError
 
 if TYPE_CHECKING:  # python-control is imported lazily (it takes seconds to import)
@@ -27,15 +27,10 @@ __all__ = ["YoulaFactors", "youla_factors", "c0_from_q"]
 
 def check_a(a: Any) -> float:
     """Validate the Youla parameter a (the double closed-loop pole is at −a)."""
-    try:
-        x = float(a)
-    except (TypeError, ValueError) as exc:
-        raise InvalidParameterError("a", a, "must be a real number > 0") from exc
-    if not math.isfinite(x) or x <= 0:
-        raise InvalidParameterError(
-            "a", a, "must be finite and > 0 (it places the double closed-loop pole at -a)"
-        )
-    return x
+    return positive(
+        "a", a, "must be finite and > 0 (it places the double closed-loop pole at -a)",
+        max_abs=MAX_PHYSICAL,
+    )
 
 
 @dataclass(frozen=True, eq=False)

@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 from scipy.linalg import block_diag
 
+from .._checks import real_number
 from ..errors import DimensionMismatchError, IllPosedLoopError, UnsupportedOperationError
 from .construct import as_delay_lti
 from .system import DelayLTI
@@ -101,7 +102,7 @@ def select(sys: DelayLTI, rows: Sequence[int], cols: Sequence[int]) -> DelayLTI:
 def scale(sys: Any, k: float) -> DelayLTI:
     """``k · sys`` for a scalar ``k`` (names kept)."""
     s = as_delay_lti(sys)
-    return io_map(s, float(k) * np.eye(s.noutputs), None, s.input_names, s.output_names)
+    return io_map(s, real_number("k", k) * np.eye(s.noutputs), None, s.input_names, s.output_names)
 
 
 def static_feedback(sys: DelayLTI, K: np.ndarray) -> DelayLTI:
@@ -185,6 +186,7 @@ def _kI(k: float, n: int) -> DelayLTI:
 
 def parallel(a: Any, b: Any, sign: float = 1.0) -> DelayLTI:
     """``a + sign · b`` (same input and output sizes; a scalar gain is broadcast)."""
+    sign = real_number("sign", sign)
     sa, sb = as_delay_lti(a), as_delay_lti(b)
     sa, sb = _gain_like(sa, sb), _gain_like(sb, sa)
     if sa.shape != sb.shape:
@@ -222,6 +224,7 @@ def feedback(G: Any, H: Any = 1.0, sign: float = -1.0) -> DelayLTI:
     >>> bool(abs(T.frequency_response([w])[0] - ref) < 1e-12)
     True
     """
+    sign = real_number("sign", sign)
     g, h = as_delay_lti(G), as_delay_lti(H)
     if h.shape == (1, 1) and g.noutputs == g.ninputs and g.noutputs > 1:
         h = _gain_like(h, g)

@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import nonnegative
+from .._checks import nonnegative, real_array
 from ..errors import (
     DimensionMismatchError,
     InvalidParameterError,
@@ -36,21 +36,14 @@ def _rational(a, b, c, d, input_names=None, output_names=None) -> DelayLTI:
     )
 
 
-def _finite(name: str, value: Any) -> np.ndarray:
-    try:
-        arr = np.array(value, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InvalidParameterError(name, value, "must be an array of real numbers") from exc
-    if not np.all(np.isfinite(arr)):
-        raise InvalidParameterError(name, value, "every entry must be finite")
-    return arr
+def _matrix(name: str, value: Any) -> np.ndarray:
+    """A scalar or a 2-D real matrix (a scalar is 1 x 1); 1-D and 3-D arrays are refused."""
+    return np.atleast_2d(real_array(name, value, ndim=(0, 2)))
 
 
 def gain(k: Any, input_names: Any = None, output_names: Any = None) -> DelayLTI:
     """A static gain (scalar or matrix) as a DelayLTI."""
-    d = np.atleast_2d(_finite("gain", k))
-    if d.ndim != 2:
-        raise DimensionMismatchError(f"a gain must be a scalar or a matrix; got shape {d.shape}")
+    d = _matrix("gain", k)
     return _rational(
         np.zeros((0, 0)), np.zeros((0, d.shape[1])), np.zeros((d.shape[0], 0)), d,
         input_names, output_names,
@@ -74,24 +67,34 @@ def ss(
     >>> sp.ss(-1.0, 1.0, 1.0, 0.0).evaluate(0.0)
     (1+0j)
     """
-    a = np.atleast_2d(_finite("A", A))
-    if a.size == 0:
-        a = np.zeros((0, 0))
+    a = real_array("A", A, ndim=(0, 2))
+    a = np.zeros((0, 0)) if a.size == 0 else np.atleast_2d(a)
     n = a.shape[0]
     if a.shape != (n, n):
         raise DimensionMismatchError(f"A must be square; got shape {a.shape}")
-    d = np.atleast_2d(_finite("D", D))
+    d = _matrix("D", D)
     ny, nu = d.shape
-    b = _shaped("B", B, (n, nu))
-    c = _shaped("C", C, (ny, n))
+    why = f"A has {n} state(s), D has {ny} output(s) and {nu} input(s)"
+    b = _shaped("B", B, (n, nu), why, vector_ok=nu == 1)
+    c = _shaped("C", C, (ny, n), why, vector_ok=ny == 1)
     return _rational(a, b, c, d, input_names, output_names)
 
 
-def _shaped(name: str, value: Any, shape: tuple[int, int]) -> np.ndarray:
-    arr = _finite(name, value)
-    if arr.size != shape[0] * shape[1] or (arr.ndim == 2 and arr.shape != shape):
-        raise DimensionMismatchError(f"{name} must have shape {shape}; got {arr.shape}")
-    return arr.reshape(shape)
+def _shaped(name: str, value: Any, shape: tuple[int, int], why: str,
+            vector_ok: bool) -> np.ndarray:
+    """``value`` with exactly ``shape``; a scalar stands for a 1 x 1 matrix, and a 1-D array
+    for the one column of B (one input) or the one row of C (one output). Nothing else is
+    reshaped."""
+    arr = real_array(name, value, ndim=(0, 1, 2))
+    if arr.size == 0 and 0 in shape:
+        return np.zeros(shape)
+    if arr.ndim == 0 and shape == (1, 1):
+        return arr.reshape(1, 1)
+    if arr.ndim == 1 and vector_ok and arr.size == shape[0] * shape[1]:
+        return arr.reshape(shape)
+    if arr.shape != shape:
+        raise DimensionMismatchError(f"{name} must have shape {shape} ({why}); got {arr.shape}")
+    return arr
 
 
 def _siso_tf(num: np.ndarray, den: np.ndarray) -> DelayLTI:
@@ -107,7 +110,13 @@ def _siso_tf(num: np.ndarray, den: np.ndarray) -> DelayLTI:
             f"improper transfer function (numerator degree {num.size - 1} > denominator degree "
             f"{den.size - 1}); smithpred systems must be proper",
         )
-    num, den = num / den[0], den / den[0]
+    with np.errstate(all="ignore"):
+        num, den = num / den[0], den / den[0]
+    if not (np.all(np.isfinite(num)) and np.all(np.isfinite(den))):
+        raise InvalidParameterError(
+            "den", den.tolist(), "its leading coefficient is too small next to the others "
+            "(normalising it overflows)"
+        )
     n = den.size - 1
     num = np.concatenate([np.zeros(den.size - num.size), num])
     d = num[0]
@@ -155,12 +164,18 @@ def tf(num: Any, den: Any, input_names: Any = None, output_names: Any = None) ->
             raise DimensionMismatchError("num and den must have the same nesting shape")
         from .algebra import hstack, vstack
 
-        rows = [hstack([_siso_tf(_finite("num", n_), _finite("den", d_)) for n_, d_ in
-                        zip(rn, rd, strict=True)]) for rn, rd in zip(num, den, strict=True)]
+        rows = [hstack([_siso_tf(_poly(f"num[{i}][{j}]", n_), _poly(f"den[{i}][{j}]", d_))
+                        for j, (n_, d_) in enumerate(zip(rn, rd, strict=True))])
+                for i, (rn, rd) in enumerate(zip(num, den, strict=True))]
         sys = vstack(rows)
     else:
-        sys = _siso_tf(_finite("num", num), _finite("den", den))
+        sys = _siso_tf(_poly("num", num), _poly("den", den))
     return sys.with_names(input_names, output_names) if (input_names or output_names) else sys
+
+
+def _poly(name: str, value: Any) -> np.ndarray:
+    """Polynomial coefficients: a scalar or a 1-D array of finite reals."""
+    return np.atleast_1d(real_array(name, value, ndim=(0, 1)))
 
 
 def _is_nested(x: Any) -> bool:

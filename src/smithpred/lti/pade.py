@@ -7,13 +7,16 @@ from typing import Any
 
 import numpy as np
 
+from .._checks import integer, positive
 from ..errors import InvalidParameterError
+from ..limits import DEFAULT_LIMITS, Limits, check_work
 from .system import DelayLTI
 
 __all__ = ["pade_coefficients", "pade_delay", "pade_system"]
 
 
-def pade_coefficients(tau: float, order: int) -> tuple[np.ndarray, np.ndarray]:
+def pade_coefficients(tau: float, order: int, *,
+                      limits: Limits | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Numerator and denominator (descending powers of s) of the (n, n) Padé approximant.
 
     ``e^(-tau s) ≈ N(s)/D(s)`` with ``D(s) = Σ_k c_k (tau s)^k``,
@@ -25,7 +28,8 @@ def pade_coefficients(tau: float, order: int) -> tuple[np.ndarray, np.ndarray]:
     >>> [round(float(x), 12) for x in den / den[-1]]
     [0.003333333333, 0.1, 1.0]
     """
-    n = _order(order, "order")
+    n = _order(order, "order", limits)
+    tau = positive("tau", tau)
     k = np.arange(n + 1)
     c = np.array([factorial(2 * n - i) * factorial(n) / (factorial(2 * n) * factorial(i)
                   * factorial(n - i)) for i in k])
@@ -34,13 +38,16 @@ def pade_coefficients(tau: float, order: int) -> tuple[np.ndarray, np.ndarray]:
     return num, den
 
 
-def _order(order: Any, name: str) -> int:
-    if not isinstance(order, (int, np.integer)) or isinstance(order, bool) or order < 0:
-        raise InvalidParameterError(name, order, "must be an integer >= 0")
-    return int(order)
+def _order(order: Any, name: str, limits: Limits | None) -> int:
+    n = integer(name, order, minimum=0)
+    lim = DEFAULT_LIMITS if limits is None else limits
+    check_work(name, n, n, lim.max_pade_order, "Padé order",
+               "high orders are ill-conditioned and buy nothing; raise Limits.max_pade_order "
+               "to go further")
+    return n
 
 
-def pade_delay(tau: float, order: int) -> DelayLTI:
+def pade_delay(tau: float, order: int, *, limits: Limits | None = None) -> DelayLTI:
     """State-space realisation of the (n, n) Padé approximant of ``e^(-tau s)``.
 
     Realised in the scaled variable ``σ = tau s`` (coefficients of order one) and scaled back, so
@@ -48,19 +55,19 @@ def pade_delay(tau: float, order: int) -> DelayLTI:
     """
     from .construct import _siso_tf, gain
 
-    n = _order(order, "order")
+    n = _order(order, "order", limits)
+    t = positive("tau", tau)
     if n == 0:
         return gain(1.0)
-    num, den = pade_coefficients(1.0, n)
+    num, den = pade_coefficients(1.0, n, limits=limits)
     unit = _siso_tf(num, den)
-    t = float(tau)
     return DelayLTI(
         A=unit.A / t, B1=unit.B1 / t, B2=unit.B2, C1=unit.C1, C2=unit.C2, D11=unit.D11,
         D12=unit.D12, D21=unit.D21, D22=unit.D22, tau=unit.tau,
     )
 
 
-def pade_system(sys: DelayLTI, order: Any = 2):
+def pade_system(sys: DelayLTI, order: Any = 2, *, limits: Limits | None = None):
     """``sys`` with each delay replaced by its Padé approximant, as a ``control.StateSpace``."""
     import control
 
@@ -71,7 +78,8 @@ def pade_system(sys: DelayLTI, order: Any = 2):
         raise InvalidParameterError(
             "order", order, f"give one order or one per delay ({sys.ndelays} delays)"
         )
-    orders = [_order(o, f"order[{i}]") for i, o in enumerate(orders)]
+    orders = [_order(o, "order" if np.ndim(order) == 0 else f"order[{i}]", limits)
+              for i, o in enumerate(orders)]
     nu, ny, nw = sys.ninputs, sys.noutputs, sys.ndelays
     rational = DelayLTI(
         A=sys.A, B1=np.hstack([sys.B1, sys.B2]), B2=np.zeros((sys.nstates, 0)),
@@ -80,7 +88,8 @@ def pade_system(sys: DelayLTI, order: Any = 2):
         D21=np.zeros((0, nu + nw)), D22=np.zeros((0, 0)), tau=[],
     )
     if nw:
-        blocks = append(rational, *[pade_delay(t, o) for t, o in zip(sys.tau, orders, strict=True)])
+        blocks = append(rational, *[pade_delay(t, o, limits=limits)
+                                    for t, o in zip(sys.tau, orders, strict=True)])
         # rational inputs [u; w], outputs [y; z]; Padé inputs z, outputs w.
         K = np.zeros((nu + 2 * nw, ny + 2 * nw))
         K[nu:nu + nw, ny + nw:] = np.eye(nw)  # w <- Padé outputs

@@ -25,7 +25,9 @@ from typing import Any
 
 import numpy as np
 
+from .._checks import complex_array, real_array, real_number
 from ..errors import DimensionMismatchError, InvalidParameterError, UnsupportedOperationError
+from ..limits import Limits, check_memory
 
 __all__ = ["DelayLTI"]
 
@@ -33,15 +35,13 @@ _MATRICES = ("A", "B1", "B2", "C1", "C2", "D11", "D12", "D21", "D22")
 
 
 def _as_matrix(name: str, value: Any, shape: tuple[int, int]) -> np.ndarray:
-    arr = np.array(value, dtype=float, copy=True)
+    arr = real_array(name, value)
     if arr.size == 0:
         arr = np.zeros(shape)
     if arr.ndim != 2 or arr.shape != shape:
         raise DimensionMismatchError(
             f"{name} has shape {arr.shape}; the other matrices require {shape}"
         )
-    if not np.all(np.isfinite(arr)):
-        raise InvalidParameterError(name, arr, "every entry must be finite")
     arr.setflags(write=False)
     return arr
 
@@ -101,8 +101,8 @@ class DelayLTI:
     output_names: tuple[str, ...] | None = field(default=None)
 
     def __post_init__(self) -> None:
-        tau = np.array(self.tau, dtype=float, copy=True).reshape(-1)
-        if not np.all(np.isfinite(tau)) or np.any(tau <= 0):
+        tau = real_array("tau", self.tau, ndim=(0, 1)).reshape(-1)
+        if np.any(tau <= 0):
             raise InvalidParameterError("tau", tau.tolist(), "every delay must be finite and > 0")
         tau.setflags(write=False)
         object.__setattr__(self, "tau", tau)
@@ -215,32 +215,58 @@ class DelayLTI:
         )
 
     # ------------------------------------------------------------------ evaluation
-    def evaluate(self, s: Any) -> np.ndarray:
+    def evaluate(self, s: Any, *, limits: Limits | None = None) -> np.ndarray:
         """Exact transfer matrix at complex points ``s``.
 
         Parameters
         ----------
         s : complex or array_like of complex
             Evaluation points (a 1-D array, or a scalar).
+        limits : smithpred.Limits, optional
+            Bounds the memory of the evaluation (default :data:`smithpred.limits.DEFAULT_LIMITS`).
 
         Returns
         -------
         numpy.ndarray
             Shape ``(len(s),)`` for SISO systems and ``(ny, nu, len(s))`` otherwise; a scalar
             ``s`` gives a complex number (SISO) or an ``(ny, nu)`` array.
+
+        Raises
+        ------
+        InvalidParameterError
+            For non-numeric or non-finite points, or a point at a pole of the rational part.
+        WorkLimitError
+            If the evaluation would need more memory than ``limits`` allow.
         """
-        scalar = np.ndim(s) == 0
-        pts = np.atleast_1d(np.asarray(s, dtype=complex)).reshape(-1)
-        if not np.all(np.isfinite(pts)):
-            raise InvalidParameterError("s", s, "evaluation points must be finite")
-        g = self._evaluate(pts)  # (len, ny, nu)
+        return self._checked_evaluate("s", s, complex_array("s", s, ndim=(0, 1)), limits)
+
+    def _checked_evaluate(self, name: str, raw: Any, pts: np.ndarray,
+                          limits: Limits | None) -> np.ndarray:
+        scalar = pts.ndim == 0
+        pts = pts.reshape(-1)
+        n, m = self.nstates, self.ninputs + self.ndelays
+        check_memory(name, f"{pts.size} points", 48.0 * pts.size * (n * (n + m) + m * m + 1),
+                     limits, "evaluate fewer points at a time")
+        try:
+            with np.errstate(all="ignore"):
+                g = self._evaluate(pts)  # (len, ny, nu)
+        except np.linalg.LinAlgError:
+            raise InvalidParameterError(
+                name, raw, "must not contain a pole of the system (s I - A or the delay loop "
+                "is singular there)"
+            ) from None
+        if not np.all(np.isfinite(g)):
+            raise InvalidParameterError(
+                name, raw, "gives a non-finite response (a point at or too near a pole, or "
+                "e^(-s tau) overflowing far in the left half-plane)"
+            )
         if self.is_siso:
             out = g[:, 0, 0]
             return complex(out[0]) if scalar else out
         out = np.moveaxis(g, 0, -1)
         return out[..., 0] if scalar else out
 
-    def frequency_response(self, omega: Any) -> np.ndarray:
+    def frequency_response(self, omega: Any, *, limits: Limits | None = None) -> np.ndarray:
         """Exact frequency response at the angular frequencies ``omega`` (rad/s).
 
         Returns shape ``(len(omega),)`` for SISO systems and ``(ny, nu, len(omega))`` otherwise.
@@ -252,10 +278,8 @@ class DelayLTI:
         >>> np.allclose(sp.delay(0.5).frequency_response(w), np.exp(-0.5j * w))
         True
         """
-        w = np.atleast_1d(np.asarray(omega, dtype=float)).reshape(-1)
-        if not np.all(np.isfinite(w)):
-            raise InvalidParameterError("omega", omega, "frequencies must be finite")
-        return self.evaluate(1j * w)
+        w = real_array("omega", omega, ndim=(0, 1))
+        return self._checked_evaluate("omega", omega, 1j * np.atleast_1d(w), limits)
 
     __call__ = evaluate
 
@@ -287,13 +311,15 @@ class DelayLTI:
         return float(np.real(g)) if self.is_siso else np.real(g)
 
     # ------------------------------------------------------------------ Padé
-    def pade(self, order: int | Any = 2):
+    def pade(self, order: int | Any = 2, *, limits: Limits | None = None):
         """Rational approximation: every delay replaced by its (n, n) Padé approximant.
 
         Parameters
         ----------
         order : int or sequence of int
             One order for every delay, or one per delay (in the order of :attr:`delays`).
+        limits : smithpred.Limits, optional
+            ``max_pade_order`` bounds the order (default 20).
 
         Returns
         -------
@@ -301,7 +327,7 @@ class DelayLTI:
         """
         from .pade import pade_system
 
-        return pade_system(self, order)
+        return pade_system(self, order, limits=limits)
 
     # ------------------------------------------------------------------ indexing
     def _index(self, key: Any, names: tuple[str, ...] | None, count: int, kind: str) -> list:
@@ -371,10 +397,11 @@ class DelayLTI:
     def __truediv__(self, other: Any) -> DelayLTI:
         from .algebra import invert, series
 
-        if np.isscalar(other):
-            if other == 0 or not np.isfinite(other):
+        if np.ndim(other) == 0 and not hasattr(other, "ninputs") and not hasattr(other, "num"):
+            k = real_number("divisor", other)
+            if k == 0:
                 raise InvalidParameterError("divisor", other, "must be finite and non-zero")
-            return series(1.0 / float(other), self)
+            return series(1.0 / k, self)
         return series(invert(other), self)
 
     def __rtruediv__(self, other: Any) -> DelayLTI:

@@ -75,14 +75,10 @@ class TimeResponse:
 
 
 def _time_grid(t: Any) -> tuple[np.ndarray, float]:
-    try:
-        arr = np.array(t, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InvalidParameterError("t", t, "must be a 1-D array of times") from exc
-    if arr.ndim != 1 or arr.size < 2:
-        raise InvalidParameterError("t", t, "must be a 1-D array of at least 2 times")
-    if not np.all(np.isfinite(arr)):
-        raise InvalidParameterError("t", t, "every time must be finite")
+    from .._checks import MAX_PHYSICAL, real_array
+
+    arr = real_array("t", t, ndim=1, min_size=2, max_abs=MAX_PHYSICAL,
+                     what="a 1-D array of times")
     if arr[0] != 0.0:
         raise InvalidParameterError("t", t, f"must start at 0 (got t[0] = {arr[0]!r})")
     dt = (arr[-1] - arr[0]) / (arr.size - 1)
@@ -123,12 +119,12 @@ def _input_on_grid(u: Any, sys: DelayLTI, t: np.ndarray, tg: np.ndarray) -> tupl
     if callable(u):
         ug = _call_input(u, tg, nu)
         return _call_input(u, t, nu).T, ug
-    try:
-        arr = np.array(u, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InvalidParameterError(
-            "u", u, "must be an array of real numbers or a callable"
-        ) from exc
+    from .._checks import MAX_SIGNAL, real_array
+
+    if isinstance(u, np.ndarray | list | tuple) or np.ndim(u) > 0:
+        arr = real_array("u", u, ndim=(1, 2), max_abs=MAX_SIGNAL)
+    else:
+        raise InvalidParameterError("u", u, "must be an array of real numbers or a callable")
     if arr.ndim == 1 and nu == 1:
         arr = arr[None, :]
     if arr.shape != (nu, t.size):
@@ -136,8 +132,6 @@ def _input_on_grid(u: Any, sys: DelayLTI, t: np.ndarray, tg: np.ndarray) -> tupl
             f"u has shape {np.shape(u)}; the system has {nu} input(s) and t has {t.size} points, "
             f"so u must have shape ({nu}, {t.size})" + (f" or ({t.size},)" if nu == 1 else "")
         )
-    if not np.all(np.isfinite(arr)):
-        raise InvalidParameterError("u", "array with non-finite entries", "must be finite")
     # piecewise linear between output times, evaluated on the finer internal grid
     ug = np.column_stack([np.interp(tg, t, row) for row in arr]) if nu else np.zeros((tg.size, 0))
     return arr, ug
@@ -145,27 +139,38 @@ def _input_on_grid(u: Any, sys: DelayLTI, t: np.ndarray, tg: np.ndarray) -> tupl
 
 def _call_vectorised(u: Callable, times: np.ndarray, nu: int) -> np.ndarray | None:
     """``u(times)`` as ``(len(times), nu)`` when the callable accepts an array, else None."""
+    from .._checks import MAX_SIGNAL, real_array
+
     try:
-        out = np.asarray(u(times), dtype=float)
+        raw = u(times)
     except (TypeError, ValueError):
         return None
-    if nu == 1 and out.shape == times.shape:
-        return out[:, None]
-    if out.shape == (nu, times.size):
-        return out.T
+    try:
+        shape = np.shape(raw)
+    except (TypeError, ValueError):
+        return None
+    if nu == 1 and shape == times.shape:
+        return real_array("u(t)", raw, max_abs=MAX_SIGNAL)[:, None]
+    if shape == (nu, times.size):
+        return real_array("u(t)", raw, max_abs=MAX_SIGNAL).T
     return None
 
 
 def _call_input(u: Callable, times: np.ndarray, nu: int) -> np.ndarray:
+    from .._checks import MAX_SIGNAL, real_array
+
     vals = _call_vectorised(u, times, nu)
     if vals is None:
-        vals = np.array([np.atleast_1d(np.asarray(u(float(s)), dtype=float)) for s in times])
-    if vals.ndim != 2 or vals.shape[1] != nu:
-        raise DimensionMismatchError(
-            f"the input callable must return {nu} value(s) per time; got shape {vals.shape[1:]}"
-        )
-    if not np.all(np.isfinite(vals)):
-        raise InvalidParameterError("u", "callable returning non-finite values", "must be finite")
+        rows = []
+        for s in times:
+            row = np.atleast_1d(real_array("u(t)", u(float(s)), ndim=(0, 1), max_abs=MAX_SIGNAL))
+            if row.shape != (nu,):
+                raise DimensionMismatchError(
+                    f"the input callable must return {nu} value(s) per time; got shape "
+                    f"{row.shape} at t = {s:g}"
+                )
+            rows.append(row)
+        vals = np.array(rows).reshape(times.size, nu)
     return vals
 
 
