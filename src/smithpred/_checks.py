@@ -37,6 +37,7 @@ from typing import Any
 import numpy as np
 
 from .errors import InvalidParameterError
+from .limits import DEFAULT_LIMITS, Limits, check_work
 
 __all__ = [
     "MAX_PHYSICAL",
@@ -48,6 +49,8 @@ __all__ = [
     "real_array",
     "complex_array",
     "complex_number",
+    "grid",
+    "count",
 ]
 
 
@@ -265,3 +268,28 @@ def complex_number(name: str, value: Any, *, max_abs: float | None = None) -> co
             raise InvalidParameterError(name, value, f"must have magnitude <= {max_abs:g}")
         return z
     return complex(real_number(name, value, max_abs=max_abs))
+
+
+def grid(name: str, value: Any, *, minimum: float = 0.0, strict: bool = True,
+         limits: Limits | None = None, what: str = "frequencies") -> np.ndarray:
+    """A non-empty 1-D grid (a scalar is one point) of finite values above ``minimum``.
+
+    Its size is bounded by ``limits.max_grid_points`` (:class:`~smithpred.errors.WorkLimitError`)
+    and its magnitudes by :data:`MAX_PHYSICAL`.
+    """
+    arr = np.atleast_1d(real_array(name, value, ndim=(0, 1), min_size=1, max_abs=MAX_PHYSICAL,
+                                   what=f"an array of {what}"))
+    bad = arr <= minimum if strict else arr < minimum
+    if np.any(bad):
+        word = ">" if strict else ">="
+        raise InvalidParameterError(name, value, f"every entry must be {word} {minimum:g}")
+    count(name, arr.size, "max_grid_points", "grid points", limits, "use fewer points")
+    return arr
+
+
+def count(name: str, size: float, field: str, unit: str, limits: Limits | None = None,
+          hint: str = "") -> None:
+    """Refuse (:class:`~smithpred.errors.WorkLimitError`) a ``size`` above ``limits.<field>``."""
+    lim = DEFAULT_LIMITS if limits is None else limits
+    check_work(name, size, size, getattr(lim, field), unit,
+               hint + ("; " if hint else "") + f"or raise Limits.{field}")

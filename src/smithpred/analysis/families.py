@@ -24,7 +24,9 @@ from typing import Any
 
 import numpy as np
 
+from .._checks import count, integer, real_number
 from ..errors import InvalidParameterError, InvalidSystemError, ModellingAssumptionWarning
+from ..limits import Limits
 from ..plant import FlexibleArm
 
 __all__ = ["PlantFamily", "arm_response", "corners", "monte_carlo", "one_at_a_time"]
@@ -89,10 +91,7 @@ def _rels(rel: Any, names: tuple[str, ...]) -> np.ndarray:
 
 
 def _number(name: str, value: Any, zero: float | None) -> float:
-    try:
-        r = float(value)
-    except (TypeError, ValueError) as exc:
-        raise InvalidParameterError(name, value, "must be a number in [0, 1)") from exc
+    r = real_number(name, value)
     if not ((r > 0 if zero is None else r >= 0) and r < 1):
         lo = "(0" if zero is None else "[0"
         raise InvalidParameterError(name, value, f"the relative variation must be in {lo}, 1)")
@@ -147,12 +146,18 @@ def one_at_a_time(nominal: Any, rel: float | Mapping[str, float] = 0.2) -> Plant
     return _family(arm, names, rows, labels)
 
 
-def corners(nominal: Any, rel: float | Mapping[str, float] = 0.2) -> PlantFamily:
+def corners(nominal: Any, rel: float | Mapping[str, float] = 0.2, *,
+            limits: Limits | None = None) -> PlantFamily:
     """All corners of the box ``nominal·(1 ± rel)`` over the varied parameters (``2^8`` for the
-    thesis arm with one ``rel``); labels give the signs of the varied parameters in order."""
+    thesis arm with one ``rel``); labels give the signs of the varied parameters in order.
+
+    ``limits.max_family_size`` bounds the ``2^p`` corners (checked before anything is built)."""
     arm, names, base = _nominal(nominal)
     r = _rels(rel, names)
     varied = np.flatnonzero(r > 0)
+    count("corners", 2.0 ** varied.size, "max_family_size", "plants", limits,
+          f"vary fewer of the {varied.size} parameters (rel = 0 holds one fixed) or use "
+          "monte_carlo")
     signs = np.zeros((2 ** varied.size, len(names)))
     signs[:, varied] = np.array(list(itertools.product((-1.0, 1.0), repeat=varied.size)))
     labels = ["".join("+" if s > 0 else "-" for s in row[varied]) for row in signs]
@@ -160,13 +165,14 @@ def corners(nominal: Any, rel: float | Mapping[str, float] = 0.2) -> PlantFamily
 
 
 def monte_carlo(nominal: Any, rel: float | Mapping[str, float] = 0.2, n: int = 1000,
-                seed: int = 0) -> PlantFamily:
-    """``n`` samples uniform in the box ``nominal·(1 ± rel)`` (numpy ``default_rng(seed)``)."""
+                seed: int = 0, *, limits: Limits | None = None) -> PlantFamily:
+    """``n`` samples uniform in the box ``nominal·(1 ± rel)`` (numpy ``default_rng(seed)``);
+    ``limits.max_family_size`` bounds ``n``."""
     arm, names, base = _nominal(nominal)
     r = _rels(rel, names)
-    if not isinstance(n, (int, np.integer)) or isinstance(n, bool) or n < 1:
-        raise InvalidParameterError("n", n, "must be an integer >= 1")
-    rng = np.random.default_rng(seed)
+    n = integer("n", n, minimum=1)
+    count("n", n, "max_family_size", "plants", limits, "draw fewer samples")
+    rng = np.random.default_rng(integer("seed", seed, minimum=0))
     values = base * (1.0 + r * rng.uniform(-1.0, 1.0, size=(int(n), len(names))))
     return _family(arm, names, values, [f"sample {i}" for i in range(int(n))])
 

@@ -17,8 +17,8 @@ from typing import Any
 
 import numpy as np
 
+from .._checks import grid
 from ..design.smith import controller_path, plant_system
-from ..errors import InvalidParameterError
 from ..lti import DelayLTI, feedback, series
 
 __all__ = [
@@ -79,7 +79,5 @@ def disturbance_magnitude(plant: Any, controller: Any, omega: Any) -> np.ndarray
     >>> round(float(m[1] / m[0]), 4)    # |T_yd| ~ ω: constant disturbances rejected (type 1)
     10.0
     """
-    w = np.atleast_1d(np.asarray(omega, dtype=float)).reshape(-1)
-    if not np.all(np.isfinite(w)) or np.any(w < 0):
-        raise InvalidParameterError("omega", omega, "frequencies must be finite and >= 0")
+    w = grid("omega", omega, strict=False)
     return np.abs(disturbance_transfer(plant, controller).frequency_response(w))

@@ -14,7 +14,9 @@ from typing import Any
 
 import numpy as np
 
+from .._checks import MAX_PHYSICAL, count, grid, positive
 from ..errors import DimensionMismatchError, InvalidParameterError
+from ..limits import Limits
 from ..lti import DelayLTI, as_delay_lti
 from .contour import Piece, sample_path
 
@@ -86,12 +88,15 @@ def _extend_low(sys: DelayLTI, lo: float) -> float:
 
 
 def loop_frequency_grid(G: Any, omega_min: float | None = None,
-                        omega_max: float | None = None) -> np.ndarray:
+                        omega_max: float | None = None, *,
+                        limits: Limits | None = None) -> np.ndarray:
     """Adapted frequency grid for a SISO loop gain (see the module docstring)."""
     sys = siso(G)
     scales = _scales(sys)
-    lo = 1e-3 * float(np.min(scales)) if omega_min is None else float(omega_min)
-    hi = 1e2 * float(np.max(scales)) if omega_max is None else float(omega_max)
+    lo = 1e-3 * float(np.min(scales)) if omega_min is None else positive(
+        "omega_min", omega_min, max_abs=MAX_PHYSICAL)
+    hi = 1e2 * float(np.max(scales)) if omega_max is None else positive(
+        "omega_max", omega_max, max_abs=MAX_PHYSICAL)
     if not (0 < lo < hi and np.isfinite(hi)):
         raise InvalidParameterError("omega range", (lo, hi), "need 0 < omega_min < omega_max")
     if omega_min is None:
@@ -102,6 +107,9 @@ def loop_frequency_grid(G: Any, omega_min: float | None = None,
         if big.size:
             hi = min(hi, 2.0 * float(coarse[big[-1]]))
     max_step = 0.5 / float(np.sum(sys.tau)) if sys.ndelays else np.inf
+    count("omega_max" if omega_max is not None else "the loop's frequency range",
+          f"{hi:.3g} rad/s", (hi - lo) / max_step + 40 * np.log10(hi / lo), "max_grid_points",
+          "grid points", limits, "lower omega_max (the grid resolves the delays' phase)")
 
     def func(s: np.ndarray) -> np.ndarray:
         g = sys.evaluate(s)
@@ -137,9 +145,7 @@ def nyquist_data(G: Any, omega: Any = None) -> NyquistData:
     if omega is None:
         w = loop_frequency_grid(sys)
     else:
-        w = np.atleast_1d(np.asarray(omega, dtype=float)).reshape(-1)
-        if w.size == 0 or not np.all(np.isfinite(w)) or np.any(w <= 0):
-            raise InvalidParameterError("omega", omega, "frequencies must be finite and > 0")
+        w = grid("omega", omega)
     w.setflags(write=False)
     g = sys.frequency_response(w)
     g.setflags(write=False)

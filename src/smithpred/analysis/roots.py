@@ -19,7 +19,9 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import IllConditionedError, InvalidParameterError
+from .._checks import integer
+from ..errors import IllConditionedError
+from ..limits import Limits, check_memory
 from ..lti import DelayLTI, as_delay_lti
 from .charfun import RetardedForm, characteristic_phase, retarded_form
 from .contour import Piece, sample_path, winding_increments
@@ -105,7 +107,7 @@ def _multiplicity(sys, center: complex, radius: float) -> int:
 
 
 def rightmost_roots(closed_loop: Any, n: int = 6, degree: int = 48,
-                    keep_hidden: bool = False) -> np.ndarray:
+                    keep_hidden: bool = False, *, limits: Limits | None = None) -> np.ndarray:
     """The ``n`` rightmost characteristic roots of a system with delays.
 
     Parameters
@@ -122,6 +124,8 @@ def rightmost_roots(closed_loop: Any, n: int = 6, degree: int = 48,
     keep_hidden : bool
         Keep characteristic roots of the realisation that are not poles of the transfer
         matrix (hidden modes); by default they are dropped.
+    limits : smithpred.Limits, optional
+        Bounds the memory of the discretisation (its size grows with ``degree``).
 
     Returns
     -------
@@ -142,11 +146,11 @@ def rightmost_roots(closed_loop: Any, n: int = 6, degree: int = 48,
     >>> bool(np.isclose(r[1], lambertw(-0.5, 0)))                   # s = W_0(-K L)/L
     True
     """
-    if not isinstance(n, (int, np.integer)) or n < 1:
-        raise InvalidParameterError("n", n, "must be an integer >= 1")
-    if not isinstance(degree, (int, np.integer)) or degree < 4:
-        raise InvalidParameterError("degree", degree, "must be an integer >= 4")
+    n = integer("n", n, minimum=1)
+    degree = integer("degree", degree, minimum=4)
     sys = as_delay_lti(closed_loop)
+    size = sys.nstates + sys.ndelays * 4 * degree  # the degree may be doubled twice
+    check_memory("degree", degree, 32.0 * size * size, limits, "lower the degree")
     form = retarded_form(sys)
     if sys.nstates == 0:
         return np.zeros(0, dtype=complex)

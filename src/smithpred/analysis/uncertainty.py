@@ -21,7 +21,9 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import InvalidParameterError, InvalidSystemError
+from .._checks import count, grid
+from ..errors import InvalidSystemError
+from ..limits import Limits, check_memory
 from ..lti import DelayLTI, feedback, series
 from ..plant import FlexibleArm
 from .encirclement import LoopPath, crossing_table, loop_path, unstable_counts
@@ -63,10 +65,7 @@ class MultiplicativeUncertainty:
 
 
 def _omega(omega: Any) -> np.ndarray:
-    w = np.atleast_1d(np.asarray(omega, dtype=float)).reshape(-1)
-    if w.size == 0 or not np.all(np.isfinite(w)) or np.any(w <= 0):
-        raise InvalidParameterError("omega", omega, "frequencies must be finite and > 0")
-    return w
+    return grid("omega", omega)
 
 
 def multiplicative_uncertainty(plant_nominal: Any, plant_true: Any) -> MultiplicativeUncertainty:
@@ -148,7 +147,7 @@ def _as_family(nominal: FlexibleArm, family: Any) -> PlantFamily:
 
 def robust_stability(controller: Any, nominal: Any, family: Any, omega: Any = None,
                      executor: Any = None, chunks: int | None = None,
-                     curves: bool = True) -> RobustStability:
+                     curves: bool = True, *, limits: Limits | None = None) -> RobustStability:
     """Robust-stability test (3.6) and exact stability for every member of a plant family.
 
     Parameters
@@ -169,6 +168,8 @@ def robust_stability(controller: Any, nominal: Any, family: Any, omega: Any = No
     curves : bool
         Keep every member's ``|Δm(jω)|`` (``RobustStability.delta``); large Monte Carlo runs
         may drop them (``delta`` is then None), which also saves moving them between processes.
+    limits : smithpred.Limits, optional
+        Bounds the family size, the grid and the memory of the curves.
 
     Returns
     -------
@@ -177,7 +178,11 @@ def robust_stability(controller: Any, nominal: Any, family: Any, omega: Any = No
     if not isinstance(nominal, FlexibleArm):
         raise InvalidSystemError(f"nominal must be a FlexibleArm; got {type(nominal).__name__}")
     fam = _as_family(nominal, family)
-    w = np.geomspace(1e-2, 1e4, 800) if omega is None else _omega(omega)
+    w = np.geomspace(1e-2, 1e4, 800) if omega is None else grid("omega", omega, limits=limits)
+    count("family", len(fam), "max_family_size", "plants", limits, "use a smaller family")
+    check_memory("omega", f"{w.size} frequencies x {len(fam)} plants",
+                 64.0 * w.size * len(fam) * (2 if curves else 1), limits,
+                 "use fewer frequencies or plants, or curves=False")
     cfb = feedback_path(controller)
     T0 = complementary_sensitivity(nominal, controller).frequency_response(w)
     P0 = nominal.transfer_function().frequency_response(w)

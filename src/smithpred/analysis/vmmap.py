@@ -29,7 +29,9 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import InvalidParameterError, InvalidSystemError
+from .._checks import count, grid
+from ..errors import InvalidSystemError
+from ..limits import Limits
 from ..lti import DelayLTI, as_delay_lti, series, tf
 from ..plant import FlexibleArm
 from .encirclement import crossing_table, loop_path, unstable_counts
@@ -67,13 +69,7 @@ class VectorMarginMap:
 
 
 def _axis(name: str, values: Any, minimum: float, strict: bool) -> np.ndarray:
-    arr = np.atleast_1d(np.asarray(values, dtype=float)).reshape(-1)
-    bad = (arr <= minimum) if strict else (arr < minimum)
-    if arr.size == 0 or not np.all(np.isfinite(arr)) or np.any(bad):
-        word = ">" if strict else ">="
-        raise InvalidParameterError(name, values, f"must be a non-empty array of finite values "
-                                    f"{word} {minimum:g}")
-    return arr
+    return grid(name, values, minimum=minimum, strict=strict, what="values")
 
 
 def _base_plant(plant: Any) -> DelayLTI:
@@ -86,7 +82,8 @@ def _base_plant(plant: Any) -> DelayLTI:
 
 
 def vector_margin_map(controller: Any, plant: Any, K: Any, Td: Any, executor: Any = None,
-                      chunks: int | None = None) -> VectorMarginMap:
+                      chunks: int | None = None, *,
+                      limits: Limits | None = None) -> VectorMarginMap:
     """Vector margin and exact stability for true plant gains ``K`` and delays ``Td``.
 
     Parameters
@@ -104,6 +101,8 @@ def vector_margin_map(controller: Any, plant: Any, K: Any, Td: Any, executor: An
         Runs the ``Td`` chunks (e.g. ``ProcessPoolExecutor``, ``Client.get_executor()``).
     chunks : int, optional
         Number of chunks (default: see :func:`.sweep.chunk_slices`).
+    limits : smithpred.Limits, optional
+        ``max_grid_points`` bounds ``len(K)·len(Td)`` (and each axis).
 
     Returns
     -------
@@ -120,6 +119,8 @@ def vector_margin_map(controller: Any, plant: Any, K: Any, Td: Any, executor: An
     """
     k = _axis("K", K, 0.0, strict=True)
     td = _axis("Td", Td, 0.0, strict=False)
+    count("K x Td", k.size * td.size, "max_grid_points", "map points", limits,
+          "use fewer K or Td values")
     base = series(feedback_path(controller), _base_plant(plant))
     path = loop_path(base, k_max=float(k.max()), extra_delay=float(td.max()))
     values = base.evaluate(path.s)

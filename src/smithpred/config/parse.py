@@ -56,6 +56,32 @@ _MODE = "an array of tables [[...modes]] with omega_tilde, zeta_tilde, omega, ze
 _RUN_NAME = re.compile(r"^[A-Za-z0-9_-]+$")
 _MAX_SAMPLES = 2_000_000
 _NEGATIVE = Check(lambda v: v < 0, "must be < 0")
+_MAX_CHARACTERS = 1_000_000
+_MAX_DEPTH = 100
+
+
+def _too_deep(text: str) -> int:
+    """The line where brackets first nest deeper than ``_MAX_DEPTH`` (strings and comments
+    skipped; 1 if no such line is found)."""
+    depth, line, quote, comment = 0, 1, "", False
+    for ch in text:
+        if ch == "\n":
+            line, comment = line + 1, False
+        elif comment:
+            continue
+        elif quote:
+            quote = "" if ch == quote else quote
+        elif ch in "\"'":
+            quote = ch
+        elif ch == "#":
+            comment = True
+        elif ch in "[{":
+            depth += 1
+            if depth > _MAX_DEPTH:
+                return line
+        elif ch in "]}":
+            depth -= 1
+    return 1
 
 
 def load_config(path: str | Path) -> ArmConfig:
@@ -68,7 +94,7 @@ def load_config(path: str | Path) -> ArmConfig:
     """
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        text = path.read_text(encoding="utf-8-sig")
     except OSError as exc:
         issue = Issue("", f"cannot read the file ({exc.strerror})")
         raise ConfigError(str(path), [issue]) from None
@@ -109,10 +135,19 @@ def parse_config(text: str, source: str = "<string>") -> ArmConfig:
     arm.toml: 1 problem
       plant.modes[1].zeta = 1.3: must be in (0, 1)
     """
+    text = text.removeprefix("\ufeff")  # a UTF-8 byte-order mark is not part of the document
+    if len(text) > _MAX_CHARACTERS:
+        raise ConfigError(source, [Issue("", f"the file has {len(text)} characters; an arm file "
+                                         f"has at most {_MAX_CHARACTERS}")])
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(source, [Issue("", f"not valid TOML: {exc}")]) from None
+    except RecursionError:
+        line = _too_deep(text)
+        raise ConfigError(source, [Issue("", f"not valid TOML for smithpred: arrays or tables "
+                                         f"nested deeper than {_MAX_DEPTH} levels (at line "
+                                         f"{line})")]) from None
     issues = Issues()
     root = Table(data, "", issues)
     plant_table = root.table("plant", required=True)

@@ -11,12 +11,12 @@ from __future__ import annotations
 
 import difflib
 import json
-import math
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from ..errors import SmithPredError
+from .._checks import MAX_PHYSICAL, real_number
+from ..errors import InvalidParameterError, SmithPredError
 
 __all__ = ["ConfigError", "Issue", "Issues", "Table", "Check", "format_value", "suggest"]
 
@@ -86,8 +86,11 @@ def format_value(value: Any) -> str:
     if isinstance(value, dict):
         return "{" + ", ".join(f"{k} = {format_value(v)}" for k, v in value.items()) + "}"
     if isinstance(value, list):
-        text = "[" + ", ".join(format_value(v) for v in value) + "]"
+        text = "[" + ", ".join(format_value(v) for v in value[:20]) + "]"
         return text if len(text) <= 60 else text[:57] + "...]"
+    if isinstance(value, int) and abs(value) >= 10**20:  # e.g. 1 followed by 400 zeros
+        digits = len(str(abs(value)))
+        return f"{'-' if value < 0 else ''}{str(abs(value))[:3]}... ({digits} digits)"
     return repr(value)
 
 
@@ -173,11 +176,15 @@ class Table:
 
     def check_number(self, path: str, value: Any, checks: Sequence[Check]) -> float | None:
         """Validate a number found at ``path``; record an issue and return None if invalid."""
-        if not _is_number(value) or not math.isfinite(value):
-            wanted = "must be a finite number" + "".join(f", {c.allowed}" for c in checks)
-            if not _is_number(value):
-                wanted += f" (got {_type_name(value)})"
-            self.issues.bad_value(path, value, wanted)
+        wanted = "must be a finite number" + "".join(f", {c.allowed}" for c in checks)
+        if not _is_number(value):
+            self.issues.bad_value(path, value, wanted + f" (got {_type_name(value)})")
+            return None
+        try:  # the library's own rules: integers too large for a float, huge magnitudes
+            real_number(path, value, max_abs=MAX_PHYSICAL)
+        except InvalidParameterError as exc:
+            self.issues.bad_value(path, value, wanted if exc.allowed == "must be finite"
+                                  else exc.allowed)
             return None
         for check in checks:
             if not check.test(float(value)):
