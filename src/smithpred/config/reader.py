@@ -180,8 +180,8 @@ class Table:
         if not _is_number(value):
             self.issues.bad_value(path, value, wanted + f" (got {_type_name(value)})")
             return None
-        try:  # the library's own rules: integers too large for a float, huge magnitudes
-            real_number(path, value, max_abs=MAX_PHYSICAL)
+        try:  # the library's own rules: integers too large for a float, non-finite values
+            real_number(path, value)
         except InvalidParameterError as exc:
             self.issues.bad_value(path, value, wanted if exc.allowed == "must be finite"
                                   else exc.allowed)
@@ -190,6 +190,9 @@ class Table:
             if not check.test(float(value)):
                 self.issues.bad_value(path, value, check.allowed)
                 return None
+        if abs(value) > MAX_PHYSICAL:
+            self.issues.bad_value(path, value, f"must have magnitude <= {MAX_PHYSICAL:g}")
+            return None
         return float(value)
 
     def integer(
