@@ -253,7 +253,7 @@ def test_a_design_the_library_refuses_is_a_user_error(tmp_path):
     text = text.replace("omega_h = 0.48 ", 'omega_h = "auto" ', 1)
     (tmp_path / "arm.toml").write_text(text, encoding="utf-8")
     out = smithpred("simulate", "arm.toml", "--out", "results", cwd=tmp_path)
-    assert_user_error(out, "filter: omega_h = None: T0 of this design (2.3.2) has no negative "
+    assert_user_error(out, "filter.omega_h: T0 of this design (2.3.2) has no negative "
                       "real zero")
     assert not (tmp_path / "results").exists()
 

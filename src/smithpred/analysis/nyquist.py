@@ -14,9 +14,9 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import MAX_PHYSICAL, count, grid, positive
+from .._checks import MAX_PHYSICAL, grid, positive
 from ..errors import DimensionMismatchError, InvalidParameterError
-from ..limits import Limits
+from ..limits import DEFAULT_LIMITS, Limits, check_work
 from ..lti import DelayLTI, as_delay_lti
 from .contour import Piece, sample_path
 
@@ -107,9 +107,10 @@ def loop_frequency_grid(G: Any, omega_min: float | None = None,
         if big.size:
             hi = min(hi, 2.0 * float(coarse[big[-1]]))
     max_step = 0.5 / float(np.sum(sys.tau)) if sys.ndelays else np.inf
-    count("omega_max" if omega_max is not None else "the loop's frequency range",
-          f"{hi:.3g} rad/s", (hi - lo) / max_step + 40 * np.log10(hi / lo), "max_grid_points",
-          "grid points", limits, "lower omega_max (the grid resolves the delays' phase)")
+    check_work("omega_max" if omega_max is not None else "the loop's frequency range",
+               f"{hi:.3g} rad/s", (hi - lo) / max_step + 40 * np.log10(hi / lo),
+               (DEFAULT_LIMITS if limits is None else limits).max_grid_points, "grid points",
+               "lower omega_max (the grid resolves the delays' phase)")
 
     def func(s: np.ndarray) -> np.ndarray:
         g = sys.evaluate(s)

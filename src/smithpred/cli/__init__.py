@@ -1,7 +1,8 @@
 """Command-line interface ``smithpred`` (a thin adapter: no algorithms live here).
 
 Each sub-command lives in its own module exposing ``register(subparsers)``, which adds a parser
-whose ``func`` attribute runs the command and returns the exit code (0 success, 2 invalid input).
+whose ``func`` attribute runs the command and returns the exit code (0 success, 2 invalid input,
+3 an unstable closed loop: ``simulate`` and ``analyze``).
 """
 
 from __future__ import annotations
@@ -9,7 +10,10 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
+import warnings
 from collections.abc import Sequence
+
+import numpy as np
 
 from ..errors import SmithPredError
 
@@ -40,7 +44,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_help()
         return 2
     try:
-        return int(args.func(args) or 0)
+        # floating-point trouble is the library's to detect and report (typed errors, checked
+        # results); numpy's RuntimeWarnings are not messages for the user
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return int(args.func(args) or 0)
     except SmithPredError as exc:
         print(f"smithpred {args.command}: error: {exc}", file=sys.stderr)
         return 2

@@ -64,7 +64,7 @@ def margins_json(m: Any) -> dict[str, Any]:
     out: dict[str, Any] = {"stable": bool(m.stable)}
     out |= {k: number_json(getattr(m, k)) for k in keys}
     out["crossovers"] = [
-        {"frequency": c.frequency, "phase_margin_deg": c.phase_margin_deg,
+        {"frequency": number_json(c.frequency), "phase_margin_deg": number_json(c.phase_margin_deg),
          "delay_margin_s": number_json(c.delay_margin_s)} for c in m.crossovers
     ]
     return out
@@ -121,24 +121,25 @@ def write_tables(out: Path, result: dict[str, Any], setup: Any) -> None:
         stable = np.asarray(vm.stable, dtype=bool)
         for i, k in enumerate(vm.K):  # vm[i, j] belongs to K[i], Td[j]
             for j, td in enumerate(vm.Td):
-                rows.append(f"{k:.10g},{td:.10g},{_cell(values[i, j])},"
+                rows.append(f"{_cell(k)},{_cell(td)},{_cell(values[i, j])},"
                             f"{str(bool(stable[i, j])).lower()}")
         (out / "vm_map.csv").write_text("\n".join(rows) + "\n", encoding="utf-8")
     for name, (family, rob) in result["robustness"].items():
         rows = [",".join(["member", *family.names, "peak_delta_T0", "small_gain", "stable"])]
         for i, label in enumerate(rob.labels):
             rows.append(",".join([
-                f'"{label}"', *(f"{v:.10g}" for v in family.values[i]), _cell(rob.peak[i]),
+                f'"{label}"', *(_cell(v) for v in family.values[i]), _cell(rob.peak[i]),
                 str(bool(rob.small_gain[i])).lower(), str(bool(rob.stable[i])).lower(),
             ]))
         (out / f"robustness_{name}.csv").write_text("\n".join(rows) + "\n", encoding="utf-8")
 
 
 def _cell(value: Any) -> str:
+    """A CSV cell: empty for none (absent, or not finite: NaN/inf are never written)."""
     if value is None:
         return ""
     x = float(value)
-    return f"{x:.10g}" if math.isfinite(x) else ("inf" if x > 0 else "")
+    return f"{x:.10g}" if math.isfinite(x) else ""
 
 
 def write_figures(out: Path, result: dict[str, Any], setup: Any) -> None:
@@ -159,7 +160,8 @@ def write_figures(out: Path, result: dict[str, Any], setup: Any) -> None:
     ax.plot(circle.real, circle.imag, "k:", lw=0.8)
     ax.plot([-1], [0], "r+", ms=12)
     vmv = result["margins"]["true"].vector_margin
-    ax.plot(-1 + vmv * circle.real, vmv * circle.imag, "r--", lw=0.8, label=f"VM = {vmv:.3g}")
+    if vmv is not None and math.isfinite(vmv):
+        ax.plot(-1 + vmv * circle.real, vmv * circle.imag, "r--", lw=0.8, label=f"VM = {vmv:.3g}")
     ax.set_xlim(-3, 1.5)
     ax.set_ylim(-2.5, 2.5)
     ax.set_aspect("equal")

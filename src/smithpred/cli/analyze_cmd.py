@@ -12,6 +12,10 @@ Writes ``analysis.json``, ``margins.csv``, ``vm_map.csv``, ``robustness_<family>
 figures ``nyquist.png``, ``disturbance.png``, ``vm_map.png``, ``robustness.png`` to DIR; a text
 progress bar goes to stderr during the sweeps. Every number comes from
 :mod:`smithpred.analysis`.
+
+An unstable closed loop (exact verdict) is said first and loudly ("closed loop UNSTABLE (exact
+verdict): rightmost roots ..."), its margins are marked meaningless, and the command exits with
+code 3 after writing its outputs.
 """
 
 from __future__ import annotations
@@ -24,6 +28,7 @@ from typing import Any
 
 import numpy as np
 
+from ..config.keys import arm_keys
 from .analysis_output import (
     Progress,
     ProgressExecutor,
@@ -31,7 +36,15 @@ from .analysis_output import (
     write_figures,
     write_tables,
 )
-from .armfile import add_file_argument, check_out, load_setup, prepare_out, print_json
+from .armfile import (
+    EXIT_UNSTABLE,
+    add_file_argument,
+    check_out,
+    load_setup,
+    print_json,
+    staged_out,
+    unstable_message,
+)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -40,7 +53,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="analyse an arm file: margins, vector-margin map, robustness verdicts, figures",
         description="Margins of the true loop, the vector-margin map over (K, Td) and robust "
         "stability over the parameter families of the arm file; tables, JSON and figures go to "
-        "DIR.",
+        "DIR. Exit codes: 0 success, 2 invalid input, 3 a closed loop is unstable (exact "
+        "verdict; the outputs are still written, its margins marked meaningless).",
     )
     add_file_argument(p)
     p.add_argument("--out", type=Path, required=True, metavar="DIR",
@@ -59,19 +73,29 @@ def analyse(setup: Any, progress: Progress) -> dict[str, Any]:
     if cfg.true_plant != cfg.plant:
         loops["model"] = setup.model
     result: dict[str, Any] = {"file": cfg.source, "margins": {}, "nyquist": {}}
+    result["unstable"] = {}
     for label, plant in loops.items():
-        G = an.loop_gain(plant, setup.controller)
-        result["margins"][label] = an.margins(G)
-        result["nyquist"][label] = an.nyquist_data(G, omega=omega)
-    result["disturbance"] = {
-        "omega": omega,
-        "magnitude": an.disturbance_magnitude(setup.true_plant, setup.controller, omega),
-    }
+        with arm_keys(cfg, "analysis.margins"):
+            G = an.loop_gain(plant, setup.controller)
+            result["margins"][label] = an.margins(G)
+            if not result["margins"][label].stable:
+                result["unstable"][label] = unstable_message(
+                    an.complementary_sensitivity(plant, setup.controller))
+        with arm_keys(cfg, "analysis.frequencies"):
+            result["nyquist"][label] = an.nyquist_data(G, omega=omega)
+    with arm_keys(cfg, "analysis.frequencies"):
+        result["disturbance"] = {
+            "omega": omega,
+            "magnitude": an.disturbance_magnitude(setup.true_plant, setup.controller, omega),
+        }
     if cfg.analysis.vm_map_K is not None:
-        result["vm_map"] = _vm_map(setup, progress)
-    result["robustness"] = {
-        family: _robustness(setup, family, omega, progress) for family in cfg.analysis.families
-    }
+        with arm_keys(cfg, "analysis.vm_map"):
+            result["vm_map"] = _vm_map(setup, progress)
+    with arm_keys(cfg, "analysis.robustness"):
+        result["robustness"] = {
+            family: _robustness(setup, family, omega, progress)
+            for family in cfg.analysis.families
+        }
     return result
 
 
@@ -89,21 +113,16 @@ def _vm_map(setup: Any, progress: Progress) -> Any:
 def _family_members(setup: Any, family: str) -> Any:
     """The family built by :mod:`smithpred.analysis` from [plant.uncertainty]."""
     from .. import analysis as an
-    from ..config import ConfigError, Issue
-    from ..errors import SmithPredError
 
     cfg = setup.config
     values = set(cfg.uncertainty.relative.values())
     rel = values.pop() if len(values) == 1 else dict(cfg.uncertainty.relative)
-    try:
-        if family == "one_at_a_time":
-            return an.one_at_a_time(setup.model, rel=rel)
-        if family == "corners":
-            return an.corners(setup.model, rel=rel)
-        return an.monte_carlo(setup.model, rel=rel, n=cfg.analysis.monte_carlo_n,
-                              seed=cfg.analysis.seed)
-    except SmithPredError as exc:
-        raise ConfigError(cfg.source, [Issue("plant.uncertainty", f"{family}: {exc}")]) from None
+    if family == "one_at_a_time":
+        return an.one_at_a_time(setup.model, rel=rel)
+    if family == "corners":
+        return an.corners(setup.model, rel=rel)
+    return an.monte_carlo(setup.model, rel=rel, n=cfg.analysis.monte_carlo_n,
+                          seed=cfg.analysis.seed)
 
 
 def _robustness(setup: Any, family: str, omega: np.ndarray, progress: Progress) -> Any:
@@ -118,7 +137,13 @@ def _robustness(setup: Any, family: str, omega: np.ndarray, progress: Progress) 
     return members, verdicts
 
 
-def _print(summary: dict[str, Any]) -> None:
+def _number(value: Any, fmt: str = "{:.4g}") -> str:
+    return "none" if value is None else fmt.format(value)
+
+
+def _print(summary: dict[str, Any], unstable: dict[str, str]) -> None:
+    for label, message in unstable.items():
+        print(f"{label} plant: {message}")
     rows = [
         ("stable (exact)", "stable", "{}"),
         ("gain margin, lower", "gain_margin_lower", "{:.4g}"),
@@ -135,25 +160,36 @@ def _print(summary: dict[str, Any]) -> None:
     for title, key, fmt in rows:
         cells = []
         for label in labels:
-            value = summary["margins"][label][key]
-            cells.append("none" if value is None else fmt.format(value))
+            text = _number(summary["margins"][label][key], fmt)
+            if label in unstable and key != "stable":
+                text += " !"
+            cells.append(text)
         print(f"  {title:<22}" + "".join(f"{c:>14}" for c in cells))
+    if unstable:
+        print(f"  ! meaningless: the loop with the {' and '.join(unstable)} plant is UNSTABLE "
+              "(margins measure the distance to instability of a stable loop)")
     for label in labels:
         crossings = summary["margins"][label]["crossovers"]
         if len(crossings) > 1:  # e.g. around the poles of Cv at ±jω of rejected sinusoids
-            text = "; ".join(f"{c['frequency']:.4g} rad/s (PM {c['phase_margin_deg']:.4g} deg, "
-                             f"DM {c['delay_margin_s']:.4g} s)" for c in crossings)
+            text = "; ".join(f"{_number(c['frequency'])} rad/s (PM "
+                             f"{_number(c['phase_margin_deg'])} deg, DM "
+                             f"{_number(c['delay_margin_s'])} s)" for c in crossings)
             print(f"  gain crossovers, {label} plant: {text}")
     vm = summary.get("vm_map")
     if vm:
         print(f"vector-margin map over K in [{vm['K'][0]:g}, {vm['K'][-1]:g}], Td in "
               f"[{vm['Td'][0]:g}, {vm['Td'][-1]:g}] s: {vm['stable_points']}/{vm['points']} "
               "points stable")
+    nominal_unstable = "model" in unstable or ("true" in unstable and len(labels) == 1)
     for family, rob in summary["robustness"].items():
-        verdict = "all stable" if rob["all_stable"] else "NOT all stable"
-        print(f"robustness, {family}: {rob['members']} plants, {rob['stable']} stable (exact), "
-              f"{rob['small_gain']} meet |Δm| < 1/|T0| (3.6), worst max|Δm T0| = "
-              f"{rob['worst_peak']:.3g} ({rob['worst_member']}): {verdict}")
+        verdict = (f"all {rob['members']} stable" if rob["all_stable"]
+                   else f"{rob['members'] - rob['stable']} UNSTABLE")
+        print(f"robustness, {family} (around the model [plant]): {rob['members']} plants, "
+              f"{rob['stable']} stable (exact), {rob['small_gain']} meet |Δm| < 1/|T0| (3.6), "
+              f"worst max|Δm T0| = {_number(rob['worst_peak'], '{:.3g}')} "
+              f"({rob['worst_member']}): {verdict}"
+              + ("; the nominal loop itself is UNSTABLE, so (3.6) proves nothing"
+                 if nominal_unstable else ""))
         if rob["unstable_members"]:
             print(f"  unstable: {', '.join(rob['unstable_members'][:8])}"
                   + (" ..." if len(rob["unstable_members"]) > 8 else ""))
@@ -167,17 +203,21 @@ def run(args: argparse.Namespace) -> int:
     setup = load_setup(args)
     progress = Progress(sys.stderr)
     result = analyse(setup, progress)
+    unstable = result["unstable"]
     summary = _summary(result)
-    out = prepare_out(args.out)
-    write_tables(out, result, setup)
-    write_figures(out, result, setup)
-    (out / "analysis.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
+    with staged_out(args.out) as tmp:
+        write_tables(tmp, result, setup)
+        write_figures(tmp, result, setup)
+        (tmp / "analysis.json").write_text(json.dumps(summary, indent=2, allow_nan=False) + "\n",
+                                           encoding="utf-8")
     if args.json:
         print_json(summary)
     else:
-        _print(summary)
-        print(f"wrote analysis.json, tables and figures to {out}")
-    return 0
+        _print(summary, unstable)
+        print(f"wrote analysis.json, tables and figures to {args.out}")
+    for label, message in unstable.items():
+        print(f"smithpred analyze: {label} plant: {message}", file=sys.stderr)
+    return EXIT_UNSTABLE if unstable else 0
 
 
 def _summary(result: dict[str, Any]) -> dict[str, Any]:
@@ -185,7 +225,9 @@ def _summary(result: dict[str, Any]) -> dict[str, Any]:
 
     summary: dict[str, Any] = {
         "file": result["file"],
-        "margins": {label: margins_json(m) for label, m in result["margins"].items()},
+        "unstable": dict(result["unstable"]),
+        "margins": {label: margins_json(m) | {"meaningful": label not in result["unstable"]}
+                    for label, m in result["margins"].items()},
     }
     if "vm_map" in result:
         summary["vm_map"] = vm_map_json(result["vm_map"])

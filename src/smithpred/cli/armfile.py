@@ -1,16 +1,22 @@
 """Shared plumbing of the arm-file commands (``design``, ``simulate``, ``analyze``): loading and
 building the arm, formatting polynomials and roots, and writing results.
 
-Nothing is written until a command has computed everything, so an invalid file or a refused
-design leaves the output directory untouched.
+The output destination is checked before anything is computed, and every output is written
+into a temporary folder that is moved into place only once everything has been computed and
+written (:func:`staged_out`), so an invalid file, a refused design or a failure half-way leaves
+no partial outputs.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
+import shutil
 import sys
-from collections.abc import Iterable
+import tempfile
+from collections.abc import Iterable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -18,6 +24,7 @@ import numpy as np
 
 from ..config.build import ArmSetup, build
 from ..config.parse import load_config
+from ..errors import SmithPredError
 
 
 def add_file_argument(parser: argparse.ArgumentParser) -> None:
@@ -114,14 +121,77 @@ def print_json(data: Any) -> None:
     print(json.dumps(data, indent=2, sort_keys=False))
 
 
-def prepare_out(path: Path) -> Path:
-    """Create the output directory (called only after everything has been computed)."""
-    path.mkdir(parents=True, exist_ok=True)
-    return path
+#: Exit code of ``simulate``/``analyze`` when the closed loop is unstable (exact verdict).
+EXIT_UNSTABLE = 3
+
+_NAME_MAX = 255
 
 
 def check_out(path: Path, command: str) -> str | None:
-    """An error message if ``path`` cannot be an output directory, else None (nothing made)."""
+    """An error message if ``path`` cannot be an output directory, else None (nothing made).
+
+    Checked before anything is computed: every component a legal file name (no control
+    characters, at most 255 bytes), the nearest existing ancestor a writable directory, and
+    ``path`` itself a directory if it exists.
+    """
+    head = f"smithpred {command}: error: --out {str(path)!r}"
+    for part in path.parts:
+        if any(ord(ch) < 32 or ord(ch) == 127 for ch in part):
+            return f"{head}: a folder name contains a control character (a newline?)"
+        if len(os.fsencode(part)) > _NAME_MAX:
+            return f"{head}: a folder name is longer than {_NAME_MAX} bytes"
     if path.exists() and not path.is_dir():
-        return f"smithpred {command}: error: --out {path} exists and is not a directory"
+        return f"{head} exists and is not a directory"
+    ancestor = path
+    while not ancestor.exists():
+        if ancestor.parent == ancestor:
+            break
+        ancestor = ancestor.parent
+    ancestor = ancestor if ancestor.exists() else Path.cwd()
+    if not ancestor.is_dir():
+        return f"{head}: {ancestor} is not a directory"
+    if not os.access(ancestor, os.W_OK | os.X_OK):
+        return f"{head}: {ancestor} is not writable"
     return None
+
+
+@contextmanager
+def staged_out(path: Path) -> Iterator[Path]:
+    """A temporary folder to write every output into; moved into place at the end.
+
+    The folder sits beside ``path`` (same file system). When the block raises, it is removed
+    and nothing appears at ``path``; when it completes, ``path`` is created (with its parents)
+    and every file is moved in (existing files of the same names are replaced).
+    """
+    ancestor = path.parent
+    while not ancestor.exists() and ancestor.parent != ancestor:
+        ancestor = ancestor.parent
+    tmp = Path(tempfile.mkdtemp(prefix=".smithpred-", dir=ancestor))
+    try:
+        yield tmp
+        if path.exists():
+            for item in tmp.iterdir():
+                os.replace(item, path / item.name)
+        else:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
+def all_finite(*arrays: Any) -> bool:
+    """True when every entry of every array is finite (nothing NaN/inf to print or write)."""
+    return all(bool(np.all(np.isfinite(np.asarray(a, dtype=float)))) for a in arrays)
+
+
+def unstable_message(closed_loop: Any) -> str:
+    """``closed loop UNSTABLE (exact verdict): rightmost roots ...`` of a closed loop."""
+    from ..analysis import rightmost_roots
+
+    try:
+        roots = rightmost_roots(closed_loop, n=4)
+        where = f"rightmost roots {roots_str(roots)}" if roots.size else "roots not located"
+    except SmithPredError as exc:
+        where = f"roots not located ({exc})"
+    return f"closed loop UNSTABLE (exact verdict): {where}"

@@ -6,6 +6,11 @@ simulated with exact delays. The inputs are sampled on the output grid (spacing 
 linear in between, so a step switched on at t0 > 0 rises over one ``dt``. For each run
 ``DIR/<name>.csv`` (columns t, r, d, y, u) and ``DIR/<name>.png`` are written and step metrics
 are printed.
+
+The loop's exact stability verdict comes first: an unstable closed loop is said loudly
+("closed loop UNSTABLE (exact verdict): rightmost roots ...") and nothing is simulated or
+written, exit code 3; ``--allow-unstable`` simulates it anyway, writes the (growing) responses
+and still exits with 3. A response that overflows double precision is never written.
 """
 
 from __future__ import annotations
@@ -18,7 +23,18 @@ from typing import Any
 
 import numpy as np
 
-from .armfile import add_file_argument, check_out, load_setup, number_json, prepare_out, print_json
+from ..config.keys import arm_keys
+from .armfile import (
+    EXIT_UNSTABLE,
+    add_file_argument,
+    all_finite,
+    check_out,
+    load_setup,
+    number_json,
+    print_json,
+    staged_out,
+    unstable_message,
+)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -26,12 +42,16 @@ def register(sub: argparse._SubParsersAction) -> None:
         "simulate",
         help="simulate an arm file's runs: CSV (t, r, d, y, u) and a PNG per run",
         description="Simulate the runs of [simulation] with the true plant (exact delays); "
-        "write DIR/<run>.csv and DIR/<run>.png and print step metrics.",
+        "write DIR/<run>.csv and DIR/<run>.png and print step metrics. Exit codes: 0 success, "
+        "2 invalid input, 3 the closed loop is unstable (exact verdict; nothing is simulated "
+        "unless --allow-unstable).",
     )
     add_file_argument(p)
     p.add_argument("--out", type=Path, required=True, metavar="DIR",
                    help="output directory (created; existing files are overwritten)")
     p.add_argument("--json", action="store_true", help="print the metrics as JSON")
+    p.add_argument("--allow-unstable", action="store_true",
+                   help="simulate and write an unstable closed loop anyway (exit code still 3)")
     p.set_defaults(func=run)
 
 
@@ -88,22 +108,31 @@ def _metrics(run: Any, t: np.ndarray, r: np.ndarray, y: np.ndarray, u: np.ndarra
     return out | {"iae": float(iae(t, r - y)), "peak_abs_torque": float(np.max(np.abs(u)))}
 
 
-def simulate_runs(setup: Any) -> list[RunResult]:
-    """Simulate every run of ``setup.config.simulation`` (nothing written)."""
+def closed_loop(setup: Any) -> Any:
+    """The velocity loop of Fig. 2.2 with the true plant (inputs r, d; outputs y, u)."""
     from ..design import velocity_loop
+
+    with arm_keys(setup.config, "controller"):
+        return velocity_loop(setup.true_plant, setup.controller, H=setup.H)
+
+
+def simulate_runs(setup: Any, loop: Any = None) -> list[RunResult]:
+    """Simulate every run of ``setup.config.simulation`` (nothing written)."""
     from ..simulate import simulate
 
     sim = setup.config.simulation
-    loop = velocity_loop(setup.true_plant, setup.controller, H=setup.H)
+    loop = closed_loop(setup) if loop is None else loop
     n = int(round(sim.horizon / sim.dt))
     t = np.linspace(0.0, n * sim.dt, n + 1)
     results = []
-    for run in sim.runs:
+    for k, run in enumerate(sim.runs, start=1):
         r = signal_samples(run.reference, t)
         d = signal_samples(run.load, t)
-        resp = simulate(loop, t, np.vstack([r, d]))
+        with arm_keys(setup.config, f"simulation.runs[{k}]"):
+            resp = simulate(loop, t, np.vstack([r, d]))
         y, u = np.asarray(resp.y)[0], np.asarray(resp.y)[1]
-        results.append(RunResult(run.name, t, r, d, y, u, _metrics(run, t, r, y, u)))
+        metrics = _metrics(run, t, r, y, u) if all_finite(y, u) else {}
+        results.append(RunResult(run.name, t, r, d, y, u, metrics))
     return results
 
 
@@ -156,6 +185,8 @@ def _print(results: list[RunResult]) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..analysis import is_stable
+
     problem = check_out(args.out, "simulate")
     if problem:
         print(problem, file=sys.stderr)
@@ -164,14 +195,33 @@ def run(args: argparse.Namespace) -> int:
     if not setup.config.simulation.runs:
         print(f"smithpred simulate: error: {args.file} has no [[simulation.runs]]", file=sys.stderr)
         return 2
-    results = simulate_runs(setup)
-    out = prepare_out(args.out)
-    for res in results:
-        write_run(out, res, str(args.file))
+    loop = closed_loop(setup)
+    with arm_keys(setup.config, "analysis.margins"):
+        stable = is_stable(loop)
+    if not stable:
+        print(f"smithpred simulate: {unstable_message(loop)} ([plant.true] with this "
+              "controller)", file=sys.stderr)
+        if not args.allow_unstable:
+            print("smithpred simulate: nothing simulated or written (exit code 3); pass "
+                  "--allow-unstable to simulate the unstable loop anyway", file=sys.stderr)
+            return EXIT_UNSTABLE
+    results = simulate_runs(setup, loop)
+    overflow = [res.name for res in results if not all_finite(res.y, res.u)]
+    if overflow:
+        print(f"smithpred simulate: the response of run(s) {', '.join(overflow)} overflows double "
+              "precision (the loop is unstable); nothing written", file=sys.stderr)
+        return EXIT_UNSTABLE
+    with staged_out(args.out) as tmp:
+        for res in results:
+            write_run(tmp, res, str(args.file))
     if args.json:
-        print_json({"file": str(args.file), "out": str(out),
+        print_json({"file": str(args.file), "out": str(args.out), "stable": bool(stable),
                     "runs": {res.name: res.metrics for res in results}})
     else:
         _print(results)
-        print(f"wrote {', '.join(f'{r.name}.csv/.png' for r in results)} to {out}")
+        print(f"wrote {', '.join(f'{r.name}.csv/.png' for r in results)} to {args.out}")
+    if not stable:
+        print("smithpred simulate: warning: these are the responses of an UNSTABLE closed loop "
+              "(exit code 3)", file=sys.stderr)
+        return EXIT_UNSTABLE
     return 0

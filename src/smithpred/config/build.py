@@ -2,9 +2,10 @@
 
 Nothing is computed here: every object comes from :mod:`smithpred.plant` and
 :mod:`smithpred.design`. A library error (for example an ill-conditioned design) is reported as a
-:class:`~smithpred.config.reader.ConfigError` naming the section it came from, and modelling
-warnings (:class:`~smithpred.errors.ModellingAssumptionWarning`) are collected as text for the
-command line to print.
+:class:`~smithpred.config.reader.ConfigError` naming the arm-file key it came from
+(:mod:`smithpred.config.keys`), and modelling warnings
+(:class:`~smithpred.errors.ModellingAssumptionWarning`) are collected as text for the command
+line to print.
 """
 
 from __future__ import annotations
@@ -14,10 +15,10 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, TypeVar
 
-from ..errors import SmithPredError
+from ..errors import ModellingAssumptionWarning
 from ..lti import DelayLTI
 from ..plant import FlexibleArm
-from .reader import ConfigError, Issue
+from .keys import arm_keys
 from .schema import ArmConfig, DesignSpec, FlexibleSpec, PlantSpec
 
 __all__ = ["ArmSetup", "build", "build_arm"]
@@ -95,10 +96,8 @@ def _design(spec: DesignSpec, Td_hat: float) -> Any:
 
 
 def _in_section(config: ArmConfig, section: str, make: Callable[[], T]) -> T:
-    try:
+    with arm_keys(config, section):
         return make()
-    except SmithPredError as exc:
-        raise ConfigError(config.source, [Issue(section, str(exc))]) from None
 
 
 def build(config: ArmConfig) -> ArmSetup:
@@ -138,6 +137,7 @@ def build(config: ArmConfig) -> ArmSetup:
             )
             if omega_h is None:  # "auto": the cut-off the library chose, read off H's pole
                 omega_h = -float(H.poles_rational()[0].real)
-    notes = tuple(dict.fromkeys(str(w.message) for w in caught))
+    notes = tuple(dict.fromkeys(str(w.message) for w in caught
+                                if issubclass(w.category, ModellingAssumptionWarning)))
     return ArmSetup(config, model, true_plant, design, controller, H, omega_h, notes)
 

@@ -53,7 +53,8 @@ from .schema import (
 __all__ = ["load_config", "parse_config"]
 
 _MODE = "an array of tables [[...modes]] with omega_tilde, zeta_tilde, omega, zeta"
-_RUN_NAME = re.compile(r"^[A-Za-z0-9_-]+$")
+_RUN_NAME = re.compile(r"[A-Za-z0-9_-]+")
+_RUN_NAME_MAX = 100
 _MAX_SAMPLES = 2_000_000
 _NEGATIVE = Check(lambda v: v < 0, "must be < 0")
 _MAX_CHARACTERS = 1_000_000
@@ -466,9 +467,13 @@ def _simulation(table: Table | None, issues: Issues) -> SimulationSpec | None:
     for k, run in enumerate(table.tables("runs", allowed="an array of tables [[simulation.runs]]")
                             or [], start=1):
         name = run.string("name", allowed="a string of letters, digits, _ and -")
-        if name is not None and not _RUN_NAME.match(name):
+        if name is not None and not _RUN_NAME.fullmatch(name):
             issues.bad_value(run.child_path("name"), name,
                              "must contain only letters, digits, _ and - (it names the files)")
+            name = None
+        elif name is not None and len(name) > _RUN_NAME_MAX:
+            issues.bad_value(run.child_path("name"), name,
+                             f"must have at most {_RUN_NAME_MAX} characters (it names the files)")
             name = None
         elif name is not None and name in names:
             issues.bad_value(
@@ -478,6 +483,11 @@ def _simulation(table: Table | None, issues: Issues) -> SimulationSpec | None:
             names[name] = k
         reference = _signal(run, "reference")
         load = _signal(run, "load")
+        for key, sig in (("reference", reference), ("load", load)):
+            if isinstance(sig, SignalSpec) and horizon is not None and sig.start >= horizon:
+                issues.bad_value(f"{run.child_path(key)}.start", sig.start,
+                                 f"must be < simulation.horizon = {horizon:g} (the signal would "
+                                 "never start)")
         run.finish()
         if reference is None and load is None:
             issues.add(run.path, "needs a reference or a load signal (or both)")
