@@ -83,6 +83,12 @@ def test_pages_escape_and_embed():
     html = report_html([_item()], {"quick": True, "version": "0"})
     assert "data:image/png;base64," in html and "Explained &lt;here&gt;." in html
     assert html.count('<tr class="differs"') == 2  # the full table and the item's own rows
-    assert '<ul class="differs">' in html  # the list of differences
+    # the note of a differing row stands once, in the numbered list; the tables link to it
+    assert '<ol class="differs"><li id="difference-1">' in html
+    assert html.count("ours 2. why</li>") == 1 and "<td>why</td>" not in html
+    assert html.count('see <a href="#difference-1">difference 1</a>') == 2
+    assert 'width="288" src="data:image/png;base64,' in html  # 3 in at 96 CSS px per inch
     md = report_markdown([_item()], {"quick": False, "version": "0"})
     assert "q \\| pipe" in md and "figures/fig-9.9.png" in md
+    assert md.count("ours 2. why") == 1 and "| why |" not in md
+    assert md.count("see [difference 1](#difference-1)") == 2

@@ -12,7 +12,7 @@ from typing import Any, TextIO
 
 import numpy as np
 
-from .armfile import number_json
+from .armfile import FIGURE_DPI, number_json
 
 
 class Progress:
@@ -150,42 +150,77 @@ def write_figures(out: Path, result: dict[str, Any], setup: Any) -> None:
     import matplotlib.pyplot as plt
 
     title = setup.config.source
-    fig, ax = plt.subplots(figsize=(6, 5.5), layout="constrained")
-    for label, data in result["nyquist"].items():
-        # break the curve where it runs off to infinity (poles of Cv at 0 and ±jω of the design)
-        g = np.where(data.magnitude < 1e3, data.response, np.nan)
-        ax.plot(g.real, g.imag, lw=1.2, label=f"{label} plant")
-    circle = np.exp(1j * np.linspace(0, 2 * np.pi, 200))
-    ax.plot(circle.real, circle.imag, "k:", lw=0.8)
-    ax.plot([-1], [0], "r+", ms=12)
-    vmv = result["margins"]["true"].vector_margin
-    ax.plot(-1 + vmv * circle.real, vmv * circle.imag, "r--", lw=0.8, label=f"VM = {vmv:.3g}")
-    ax.set_xlim(-3, 1.5)
-    ax.set_ylim(-2.5, 2.5)
-    ax.set_aspect("equal")
-    ax.set_xlabel("Re G(jω)")
-    ax.set_ylabel("Im G(jω)")
-    ax.set_title(f"{title}: Nyquist plot of G = P·Cv")
-    ax.grid(True, alpha=0.3)
-    ax.legend(loc="lower left")
-    fig.savefig(out / "nyquist.png", dpi=110)
-    plt.close(fig)
-
-    dist = result["disturbance"]
-    fig, ax = plt.subplots(figsize=(7, 4), layout="constrained")
-    ax.loglog(dist["omega"], dist["magnitude"], lw=1.2)
-    ax.set_xlabel("ω [rad/s]")
-    ax.set_ylabel("|T_yd(jω)|")
-    ax.set_title(f"{title}: load disturbance to velocity (true plant)")
-    ax.grid(True, which="both", alpha=0.3)
-    fig.savefig(out / "disturbance.png", dpi=110)
-    plt.close(fig)
-
+    _nyquist_figure(plt, out / "nyquist.png", result, title)
+    _disturbance_figure(plt, out / "disturbance.png", result["disturbance"], title)
     vm = result.get("vm_map")
     if vm is not None:
         _vm_map_figure(plt, out / "vm_map.png", vm, setup)
     if result["robustness"]:
         _robustness_figure(plt, out / "robustness.png", result["robustness"], setup)
+
+
+#: The window of the Nyquist plot (around −1).
+NYQUIST_RE, NYQUIST_IM = (-3.0, 1.5), (-2.5, 2.5)
+#: Frequency markers where |G| is below this are left out (they crowd the origin).
+MARKER_MIN_GAIN = 0.15
+
+
+def _nyquist_figure(plt: Any, path: Path, result: dict[str, Any], title: str) -> None:
+    """G(jω) of the true (and model) loop near −1, frequency markers, unit and VM circles."""
+    fig, ax = plt.subplots(figsize=(8.5, 6))
+    fig.subplots_adjust(left=0.09, right=0.64, bottom=0.09, top=0.93)
+    circle = np.exp(1j * np.linspace(0, 2 * np.pi, 200))
+    ax.plot(circle.real, circle.imag, "k:", lw=0.8, label="unit circle |G| = 1")
+    ax.plot([-1], [0], "r+", ms=12, mew=1.5, label="−1")
+    vmv = result["margins"]["true"].vector_margin
+    ax.plot(-1 + vmv * circle.real, vmv * circle.imag, "r--", lw=0.8,
+            label=f"VM = {vmv:.3g} (true plant)")
+    for k, (label, data) in enumerate(result["nyquist"].items()):
+        # break the curve where it runs off to infinity (poles of Cv at 0 and ±jω of the design)
+        g = np.where(data.magnitude < 1e3, data.response, np.nan)
+        (line,) = ax.plot(g.real, g.imag, lw=1.2, label=f"G(jω), {label} plant")
+        marks = result["nyquist_markers"][label]
+        g0 = marks.response
+        # in the window, and not in the knot of high frequencies at the origin
+        seen = ((g0.real > NYQUIST_RE[0]) & (g0.real < NYQUIST_RE[1]) & (g0.imag > NYQUIST_IM[0])
+                & (g0.imag < NYQUIST_IM[1]) & (np.abs(g0) > MARKER_MIN_GAIN))
+        ax.plot(marks.response.real[seen], marks.response.imag[seen], "o", ms=4,
+                color=line.get_color(), label=f"ω = 1, 2, 5 × 10ⁿ rad/s, {label}")
+        if k == 0:  # frequencies written next to the true plant's markers only
+            for w, g in zip(marks.omega[seen], g0[seen], strict=True):
+                ax.annotate(f"{w:g}", (g.real, g.imag), xytext=(4, 3),
+                            textcoords="offset points", fontsize=9, color=line.get_color())
+    ax.set_xlim(*NYQUIST_RE)
+    ax.set_ylim(*NYQUIST_IM)
+    ax.set_aspect("equal")
+    ax.set_xlabel("Re G(jω)")
+    ax.set_ylabel("Im G(jω)")
+    ax.set_title(f"{title}: Nyquist plot of G = P·Cv (numbers: ω in rad/s)", fontsize=10)
+    ax.grid(True, alpha=0.3)
+    fig.legend(loc="upper left", bbox_to_anchor=(0.66, 0.93), fontsize=9, frameon=False)
+    fig.savefig(path, dpi=FIGURE_DPI)
+    plt.close(fig)
+
+
+def _disturbance_figure(plt: Any, path: Path, dist: dict[str, Any], title: str) -> None:
+    """|T_yd(jω)| with each rejected frequency on the grid and marked with its depth."""
+    fig, ax = plt.subplots(figsize=(8, 4.5), layout="constrained")
+    magnitude = np.asarray(dist["magnitude"])
+    ax.loglog(dist["omega"], np.where(magnitude > 0, magnitude, np.nan), lw=1.2,
+              label="|T_yd(jω)|, true plant")
+    for k, w in enumerate(dist["rejected"]):
+        depth = float(magnitude[np.searchsorted(dist["omega"], w)])
+        ax.axvline(w, color="tab:red", lw=0.8, ls="--",
+                   label="rejected frequencies (poles of Cv)" if k == 0 else None)
+        ax.annotate(f"ω = {w:g}: {depth:.1e}", (w, depth), xytext=(5, 0),
+                    textcoords="offset points", fontsize=9, color="tab:red", va="bottom")
+    ax.set_xlabel("ω [rad/s]")
+    ax.set_ylabel("|T_yd(jω)| [(rad/s)/(N·m)]")
+    ax.set_title(f"{title}: load disturbance to velocity (true plant)", fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(loc="lower right", fontsize=9)
+    fig.savefig(path, dpi=FIGURE_DPI)
+    plt.close(fig)
 
 
 def _robustness_figure(plt: Any, path: Path, robustness: dict[str, Any], setup: Any) -> None:
@@ -211,9 +246,9 @@ def _robustness_figure(plt: Any, path: Path, robustness: dict[str, Any], setup: 
         ax.set_title(f"{setup.config.source}: {name} ({len(rob.labels)} plants)", fontsize=9)
         ax.set_ylabel("magnitude")
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(loc="lower right", fontsize=8)
+        ax.legend(loc="lower right", fontsize=9)
     axes[-1, 0].set_xlabel("ω [rad/s]")
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=FIGURE_DPI)
     plt.close(fig)
 
 
@@ -236,5 +271,5 @@ def _vm_map_figure(plt: Any, path: Path, vm: Any, setup: Any) -> None:
     ax.set_title(f"{setup.config.source}: vector margin, controller fixed (red: stability "
                  "boundary)", fontsize=9)
     ax.legend(loc="upper right")
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=FIGURE_DPI)
     plt.close(fig)

@@ -58,14 +58,20 @@ def analyse(setup: Any, progress: Progress) -> dict[str, Any]:
     loops = {"true": setup.true_plant}
     if cfg.true_plant != cfg.plant:
         loops["model"] = setup.model
-    result: dict[str, Any] = {"file": cfg.source, "margins": {}, "nyquist": {}}
+    markers = nyquist_marker_frequencies(omega)
+    result: dict[str, Any] = {"file": cfg.source, "margins": {}, "nyquist": {},
+                              "nyquist_markers": {}}
     for label, plant in loops.items():
         G = an.loop_gain(plant, setup.controller)
         result["margins"][label] = an.margins(G)
         result["nyquist"][label] = an.nyquist_data(G, omega=omega)
+        result["nyquist_markers"][label] = an.nyquist_data(G, omega=markers)
+    rejected = tuple(w for w, _ in setup.design.sinusoids)
+    w_dist = disturbance_grid(omega, rejected)
     result["disturbance"] = {
-        "omega": omega,
-        "magnitude": an.disturbance_magnitude(setup.true_plant, setup.controller, omega),
+        "omega": w_dist,
+        "magnitude": an.disturbance_magnitude(setup.true_plant, setup.controller, w_dist),
+        "rejected": rejected,
     }
     if cfg.analysis.vm_map_K is not None:
         result["vm_map"] = _vm_map(setup, progress)
@@ -73,6 +79,29 @@ def analyse(setup: Any, progress: Progress) -> dict[str, Any]:
         family: _robustness(setup, family, omega, progress) for family in cfg.analysis.families
     }
     return result
+
+
+def disturbance_grid(omega: np.ndarray, rejected: tuple[float, ...]) -> np.ndarray:
+    """The plot grid with every rejected frequency ω_i on it, and points at ω_i (1 ± 10^-k),
+    k = 1..6, so that the notch of |T_yd| is drawn to its true depth.
+
+    Examples
+    --------
+    >>> w = disturbance_grid(np.array([0.1, 10.0]), (1.5,))
+    >>> bool(1.5 in w), w.size
+    (True, 15)
+    """
+    near = [w * (1 + sign * 10.0**-k) for w in rejected for k in range(1, 7) for sign in (-1, 1)]
+    grid = np.unique(np.concatenate([omega, rejected, near]))
+    return grid[(grid >= omega.min()) & (grid <= omega.max())]
+
+
+def nyquist_marker_frequencies(omega: np.ndarray) -> np.ndarray:
+    """Frequencies marked on the Nyquist plot: 1, 2 and 5 times each decade in the range."""
+    lo, hi = float(np.min(omega)), float(np.max(omega))
+    decades = range(int(np.floor(np.log10(lo))), int(np.ceil(np.log10(hi))) + 1)
+    w = np.array([m * 10.0**e for e in decades for m in (1.0, 2.0, 5.0)])
+    return w[(w >= lo) & (w <= hi)]
 
 
 def _vm_map(setup: Any, progress: Progress) -> Any:

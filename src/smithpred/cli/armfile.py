@@ -19,6 +19,9 @@ import numpy as np
 from ..config.build import ArmSetup, build
 from ..config.parse import load_config
 
+#: Resolution of the PNG figures the commands write.
+FIGURE_DPI = 200
+
 
 def add_file_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("file", type=Path, help="the arm file (write one with `smithpred init`)")

@@ -18,7 +18,15 @@ from typing import Any
 
 import numpy as np
 
-from .armfile import add_file_argument, check_out, load_setup, number_json, prepare_out, print_json
+from .armfile import (
+    FIGURE_DPI,
+    add_file_argument,
+    check_out,
+    load_setup,
+    number_json,
+    prepare_out,
+    print_json,
+)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -117,21 +125,21 @@ def write_run(out: Path, res: RunResult, title: str) -> None:
     data = np.column_stack([res.t, res.r, res.d, res.y, res.u])
     np.savetxt(out / f"{res.name}.csv", data, delimiter=",", header="t,r,d,y,u", comments="",
                fmt="%.10g")
-    fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(7, 5), layout="constrained")
+    fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(8.5, 5), layout="constrained")
     top.plot(res.t, res.r, "k--", lw=1, label="reference r")
     top.plot(res.t, res.y, lw=1.5, label="velocity y")
-    top.set_ylabel("velocity")
-    top.legend(loc="best")
+    top.set_ylabel("velocity (rad/s)")
     top.set_title(f"{title}: run {res.name!r}")
-    bottom.plot(res.t, res.u, lw=1.2, label="torque u")
+    bottom.plot(res.t, res.u, lw=1.2, color="tab:red", label="torque u")
     if np.any(res.d):
         bottom.plot(res.t, res.d, "k:", lw=1, label="load d")
     bottom.set_xlabel("t [s]")
-    bottom.set_ylabel("torque")
-    bottom.legend(loc="best")
+    bottom.set_ylabel("torque (N·m)")
     for ax in (top, bottom):
         ax.grid(True, alpha=0.3)
-    fig.savefig(out / f"{res.name}.png", dpi=110)
+    # right of the axes, off the data (a steady sinusoid leaves no free corner)
+    fig.legend(loc="outside right upper", fontsize=9, frameon=False)
+    fig.savefig(out / f"{res.name}.png", dpi=FIGURE_DPI)
     plt.close(fig)
 
 

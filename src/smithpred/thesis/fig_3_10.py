@@ -14,11 +14,13 @@ default (PD) disturbance controller, so its verdict is only as good as that reco
 from __future__ import annotations
 
 import numpy as np
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 
 from .. import analysis
 from .compare import claim_row, fmt
 from .context import LABELS, SETPOINT_IDS, ThesisContext
-from .plotting import new_figure, style_axes
+from .plotting import COLORS, new_figure, style_axes
 from .result import DataTable, Item
 
 ID = "fig-3.10"
@@ -34,24 +36,19 @@ def build(ctx: ThesisContext) -> Item:
     w = ctx.settings.omega(1e-2, 1e4)
     single = analysis.one_at_a_time(ctx.arm, rel=REL)
     box = analysis.corners(ctx.arm, rel=REL)
-    fig, axes = new_figure(1, 3, width=13.0, height=4.2)
     results: dict[str, dict] = {}
     columns: dict[str, np.ndarray] = {"omega": w}
-    for ax, i in zip(axes[0], SETPOINT_IDS, strict=True):
+    bounds: dict[str, tuple[np.ndarray, str]] = {}
+    for i in SETPOINT_IDS:
         c = ctx.controllers[i]
         rs1 = analysis.robust_stability(c, ctx.arm, single, omega=w)
         rs2 = analysis.robust_stability(c, ctx.arm, box, omega=w, curves=False)
         for k, label in enumerate(rs1.labels):
-            ax.loglog(w, rs1.delta[k], color="tab:red", linewidth=0.7, alpha=0.8,
-                      label="|Δm(jω)|, one parameter ±20 %" if k == 0 else None)
             columns[f"abs_dm_{i}_{label.replace(' ', '')}"] = rs1.delta[k]
-        ax.loglog(w, rs1.bound, color="tab:blue", linewidth=1.8, label="1/|T0(jω)|")
         columns[f"inv_abs_T0_{i}"] = rs1.bound
         worst = int(np.argmax(rs1.peak))
-        ax.set_title(f"{LABELS[i]}\nmax |Δm T0| = {fmt(float(rs1.peak[worst]), 3)} "
-                     f"({rs1.labels[worst]})", fontsize="small")
-        ax.set_ylim(1e-3, 1e3)
-        style_axes(ax, "ω (rad/s)", "magnitude", legend=i == SETPOINT_IDS[0])
+        bounds[i] = (rs1.bound, f"{fmt(float(rs1.peak[worst]), 3)} ({_pretty(rs1.labels[worst])})")
+        delta, labels = rs1.delta, rs1.labels
         unstable = [lab for lab, st in zip(box.labels, rs2.stable, strict=True) if not st]
         results[i] = {
             "one_at_a_time_robust": rs1.robustly_stable,
@@ -64,6 +61,7 @@ def build(ctx: ThesisContext) -> Item:
             "corners_count": len(box.labels),
             "corners_max_peak": float(np.max(rs2.peak)),
         }
+    fig = _figure(w, delta, labels, bounds)
     rows = [
         claim_row(f"§3.3/Fig. 3.10: {i}: every one-at-a-time ±20 % |Δm| stays below 1/|T0| "
                   "(3.6)", "all below (robustly stable)",
@@ -97,12 +95,63 @@ def build(ctx: ThesisContext) -> Item:
     return Item(
         id=ID, kind=KIND, title=TITLE,
         explanation=(
-            "Red: |Δm(jω)| = |P/P0 − 1| for each of the 8 plant parameters (K, Td, ω̃1, ζ̃1, ω1, "
-            "ζ1, ω0, ζ0) moved alone by ±20 %; blue: 1/|T0(jω)| of the nominal loop. (3.6) holds "
-            "where red stays below blue. The verdicts for all 256 combined corners (exact "
-            "closed-loop stability and (3.6)) are in results.json under robust_stability."),
+            "One panel per plant parameter (K, Td, ω̃1, ζ̃1, ω1, ζ1, ω0, ζ0): black, |Δm(jω)| = "
+            "|P/P0 − 1| with that parameter alone at +20 % (solid) and −20 % (dashed); in "
+            "colour, 1/|T0(jω)| of each nominal loop. (3.6) holds where black stays below the "
+            "colour. Δm depends on the plant only, so it is the same for every controller; for "
+            "K and Td the two signs give the same |Δm|. The last panel is the largest |Δm| of "
+            "all 16 members. The verdicts for all 256 combined corners (exact closed-loop "
+            "stability and (3.6)) are in results.json under robust_stability."),
         data=DataTable.from_columns(columns),
         figure=fig,
         results={"robust_stability": results},
         comparison=tuple(rows),
     )
+
+
+#: Plot names of the parameters of :meth:`FlexibleArm.parameters` for the thesis arm.
+PARAMETER_NAMES = {"K": "K", "Td": "Td", "omega_tilde1": "ω̃1", "zeta_tilde1": "ζ̃1",
+                   "omega1": "ω1", "zeta1": "ζ1", "omega0": "ω0", "zeta0": "ζ0"}
+
+
+def _pretty(label: str) -> str:
+    """``"omega1 -20%"`` → ``"ω1 −20 %"``."""
+    name, change = label.rsplit(" ", 1)
+    return f"{PARAMETER_NAMES.get(name, name)} {change[:-1].replace('-', '−')} %"
+
+
+def _figure(w: np.ndarray, delta: np.ndarray, labels: tuple[str, ...],
+            bounds: dict[str, tuple[np.ndarray, str]]) -> Figure:
+    """One panel per parameter (its −20 % and +20 % |Δm| against every controller's 1/|T0|),
+    and a last panel with the largest |Δm| of all 16 members; legend above the panels."""
+    names = list(dict.fromkeys(label.rsplit(" ", 1)[0] for label in labels))
+    fig, axes = new_figure(3, 3, width=10.5, height=9.6)
+    fig.subplots_adjust(top=1 - 1.05 / 9.6)
+    panels = list(axes.ravel())
+    for ax, name in zip(panels, names + ["all"], strict=True):
+        if name == "all":
+            ax.loglog(w, np.max(delta, axis=0), color="k", linewidth=1.0)
+            ax.set_title("largest |Δm| of all 16 members", fontsize=10)
+        else:
+            for k, label in enumerate(labels):
+                if label.rsplit(" ", 1)[0] == name:
+                    minus = label.endswith("-20%")
+                    ax.loglog(w, delta[k], color="k", linewidth=1.0,
+                              linestyle="--" if minus else "-")
+            ax.set_title(f"{PARAMETER_NAMES.get(name, name)} ± 20 %", fontsize=10)
+        for i, (bound, _) in bounds.items():
+            ax.loglog(w, bound, color=COLORS[i], linewidth=1.8)
+        ax.set_ylim(1e-3, 1e3)
+        ax.set_xlim(w[0], w[-1])
+        ax.tick_params(labelsize=9)
+        style_axes(ax, "ω (rad/s)" if ax in axes[-1] else "",
+                   "magnitude" if ax in axes[:, 0] else "", legend=False)
+    handles = [Line2D([], [], color=COLORS[i], linewidth=1.8,
+                      label=f"1/|T0(jω)|, {LABELS[i]}: max |Δm T0| = {peak}")
+               for i, (_, peak) in bounds.items()]
+    handles += [Line2D([], [], color="k", linewidth=1.0, label="|Δm(jω)|, parameter +20 %"),
+                Line2D([], [], color="k", linewidth=1.0, linestyle="--",
+                       label="|Δm(jω)|, parameter −20 %")]
+    fig.legend(handles=handles, loc="upper center", ncols=2, fontsize=9, frameon=False,
+               bbox_to_anchor=(0.5, 1.0))
+    return fig

@@ -25,8 +25,10 @@ def build(ctx: ThesisContext) -> Item:
     p = ctx.arm.parameters()
     changes = {k: 1.2 * p[k] for k in FREQUENCIES} | {k: 0.8 * p[k] for k in DAMPINGS}
     return perturbed_item(
-        ctx, ID, TITLE, ctx.arm.with_parameters(**changes), "flexible modes perturbed",
+        ctx, ID, TITLE, ctx.arm.with_parameters(**changes), "modes perturbed",
         "flexible_perturbed",
         ("§3.4/Fig. 3.14: with flexible modes perturbed by 20 % the responses are not much "
          "different from nominal", "not much different"),
-        tolerance=0.05)
+        tolerance=0.05,
+        detail="the flexible modes perturbed: frequencies ω0, ω̃1, ω1 +20 %, dampings ζ0, ζ̃1, "
+               "ζ1 −20 %")

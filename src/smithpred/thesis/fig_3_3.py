@@ -41,8 +41,8 @@ def build(ctx: ThesisContext) -> Item:
     ax.set_ylim(-0.2 * top, top)
     ax.set_title("whole response (vertical scale of the filtered designs)", fontsize="medium")
     zoom.set_title(f"first {ZOOM_S:g} s, full scale (output samples)", fontsize="medium")
-    style_axes(ax, "time (s)", "torque demand u")
-    style_axes(zoom, "time (s)", "torque demand u", legend=False)
+    style_axes(ax, "time (s)", "torque demand u (N·m)")
+    style_axes(zoom, "time (s)", "torque demand u (N·m)", legend=False)
     return Item(
         id=ID, kind=KIND, title=TITLE,
         explanation=(

@@ -36,7 +36,7 @@ def build(ctx: ThesisContext) -> Item:
     info_n = ctx.setpoint_info["2.3.3"]
     info_r = ctx.unit_step_info(t, retuned[0])
     fig, axes = new_figure(1, 2, width=11.0)
-    for k, (ax, label) in enumerate(zip(axes[0], ("velocity y (rad/s)", "torque demand u"),
+    for k, (ax, label) in enumerate(zip(axes[0], ("velocity y (rad/s)", "torque demand u (N·m)"),
                                         strict=True)):
         ax.plot(t, nominal[k], color=COLORS["2.3.3"],
                 label=f"{LABELS['2.3.3']}, ω_h = {fmt(ctx.omega_h['2.3.3'])}")

@@ -29,7 +29,7 @@ def build(ctx: ThesisContext) -> Item:
     t = ctx.settings.time(HORIZON)
     d = np.sin(OMEGA * t)
     window = t >= t[-1] - 2 * (2 * np.pi / OMEGA)
-    fig, axes = new_figure()
+    fig, axes = new_figure(width=10.5, legend_width=2.7)
     ax = axes[0, 0]
     columns: dict[str, np.ndarray] = {"t": t, "d": d}
     results = {}
@@ -39,7 +39,7 @@ def build(ctx: ThesisContext) -> Item:
         ax.plot(t, y, color=COLORS[i], label=LABELS[i], linewidth=1.0)
         results[i] = {"steady_amplitude": float(np.max(np.abs(y[window]))),
                       "peak_abs_y": float(np.max(np.abs(y)))}
-    style_axes(ax, "time (s)", "velocity y (rad/s)")
+    style_axes(ax, "time (s)", "velocity y (rad/s)", legend="outside")
     others = min(r["steady_amplitude"] for i, r in results.items() if i not in REJECTING)
     amps = {i: results[i]["steady_amplitude"] for i in REJECTING}
     row = claim_row(

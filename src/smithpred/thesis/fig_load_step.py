@@ -25,7 +25,7 @@ FINAL_FRACTION = 0.01
 def build(ctx: ThesisContext) -> Item:
     """y(t) for d = unit step at t = 0, r = 0."""
     t = ctx.settings.time(HORIZON)
-    fig, axes = new_figure()
+    fig, axes = new_figure(width=10.5, legend_width=2.7)
     ax = axes[0, 0]
     columns: dict[str, np.ndarray] = {"t": t}
     results = {}
@@ -37,7 +37,7 @@ def build(ctx: ThesisContext) -> Item:
         results[i] = {"peak_abs_y": float(np.max(np.abs(y))),
                       "final_abs_y": float(np.max(np.abs(y[last]))),
                       "iae": float(iae(t, y))}
-    style_axes(ax, "time (s)", "velocity y (rad/s)")
+    style_axes(ax, "time (s)", "velocity y (rad/s)", legend="outside")
     ok = {i: r["final_abs_y"] <= FINAL_FRACTION * r["peak_abs_y"] for i, r in results.items()}
     row = claim_row(
         "§2.3: every design (and the benchmark) rejects a constant load in steady state",

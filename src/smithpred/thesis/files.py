@@ -38,7 +38,9 @@ __all__ = [
 ]
 
 _RC = {"svg.hashsalt": "smithpred", "svg.fonttype": "path"}
-PNG_DPI = 110
+#: Resolution of the PNG figures (the HTML page shows them at 96 px per inch, so text stays
+#: sharp on high-density screens and when zoomed).
+PNG_DPI = 200
 
 
 def freeze_layout(fig: Figure) -> None:

@@ -31,13 +31,31 @@ def _counts(items: Sequence[Item]) -> tuple[int, int]:
     return sum(r.status == "match" for r in rows), sum(r.status == "differs" for r in rows)
 
 
-def _md_rows(rows: Sequence[ComparisonRow]) -> str:
+def _differences(items: Sequence[Item]) -> list[ComparisonRow]:
+    """The rows that differ, in report order; ``differences.index(row) + 1`` numbers them."""
+    return [r for it in items for r in it.comparison if r.status == "differs"]
+
+
+def _note_ref(r: ComparisonRow, differences: Sequence[ComparisonRow]) -> str | None:
+    """The number of a differing row's note (its text stands once, in the list of
+    differences); None for other rows, whose notes stay in the tables."""
+    for k, d in enumerate(differences, start=1):
+        if d is r:
+            return f"difference {k}"
+    return None
+
+
+def _md_rows(rows: Sequence[ComparisonRow], differences: Sequence[ComparisonRow]) -> str:
     def esc(text: str) -> str:
         return text.replace("|", "\\|").replace("\n", " ")
 
+    def note(r: ComparisonRow) -> str:
+        ref = _note_ref(r, differences)
+        return esc(r.note) if ref is None else f"see [{ref}](#{ref.replace(' ', '-')})"
+
     lines = ["| quantity | thesis | smithpred | status | note |", "|---|---|---|---|---|"]
     lines += [
-        f"| {esc(r.quantity)} | {esc(r.thesis)} | {esc(r.smithpred)} | {r.status} | {esc(r.note)} |"
+        f"| {esc(r.quantity)} | {esc(r.thesis)} | {esc(r.smithpred)} | {r.status} | {note(r)} |"
         for r in rows
     ]
     return "\n".join(lines) + "\n"
@@ -57,17 +75,18 @@ def _file_links(item: Item) -> list[str]:
 def report_markdown(items: Sequence[Item], meta: Mapping[str, Any]) -> str:
     """``report.md``: summary, comparison table and one section per item."""
     match, differs = _counts(items)
+    diffs = _differences(items)
     out = [f"# {TITLE}\n", INTRO + "\n",
            f"Mode: {'quick (coarse grids)' if meta.get('quick') else 'full'}; "
            f"smithpred {meta.get('version', '')}. "
            f"{len(items)} figures/tables/sections, comparison: {match} match, "
            f"{differs} differ.\n",
            "## Where the thesis and smithpred differ\n",
-           "\n".join(f"- **{r.quantity}**: thesis {r.thesis}, ours {r.smithpred}. {r.note}"
-                     for it in items for r in it.comparison if r.status == "differs")
+           "\n".join(f'{k}. <a id="difference-{k}"></a>**{r.quantity}**: thesis {r.thesis}, '
+                     f"ours {r.smithpred}. {r.note}" for k, r in enumerate(diffs, start=1))
            + "\n",
            "## Comparison with the thesis\n",
-           _md_rows([r for it in items for r in it.comparison])]
+           _md_rows([r for it in items for r in it.comparison], diffs)]
     for it in items:
         out.append(f"## {it.title}\n")
         out.append(it.explanation + "\n")
@@ -76,12 +95,16 @@ def report_markdown(items: Sequence[Item], meta: Mapping[str, Any]) -> str:
         if it.table is not None:
             out.append(markdown_table(it.table))
         if it.comparison:
-            out.append(_md_rows(it.comparison))
+            out.append(_md_rows(it.comparison, diffs))
         links = _file_links(it)
         if links:
             out.append("Files: " + ", ".join(f"[{p}]({p})" for p in links) + "\n")
     return "\n".join(out)
 
+
+#: CSS pixels per inch: figures are shown at their own size (fonts at their point sizes) unless
+#: the page is narrower.
+CSS_PX_PER_INCH = 96
 
 _CSS = """
 body{font-family:system-ui,-apple-system,"Segoe UI",Roboto,sans-serif;max-width:1100px;
@@ -97,7 +120,7 @@ img{max-width:100%;height:auto;border:1px solid #eee}
 .files{font-size:.85em;color:#555}.summary{background:#f6f8fa;padding:.6em 1em;border-radius:6px}
 nav ol{columns:2;column-gap:2.5em;font-size:.9em}nav li{break-inside:avoid;margin-bottom:.15em}
 code{font-size:.9em}col.q{width:24%}col.t{width:17%}col.o{width:19%}col.s{width:6%}
-tr.group td{background:#eef2f7;font-weight:600}ul.differs li{margin-bottom:.35em}
+tr.group td{background:#eef2f7;font-weight:600}ol.differs li{margin-bottom:.35em}
 """
 
 
@@ -105,10 +128,12 @@ def _h(text: str) -> str:
     return html.escape(text, quote=True)
 
 
-def _html_row(r: ComparisonRow) -> str:
+def _html_row(r: ComparisonRow, differences: Sequence[ComparisonRow]) -> str:
+    ref = _note_ref(r, differences)
+    note = _h(r.note) if ref is None else f'see <a href="#{ref.replace(" ", "-")}">{ref}</a>'
     return (f'<tr class="{r.status}"><td>{_h(r.quantity)}</td><td>{_h(r.thesis)}</td>'
             f'<td>{_h(r.smithpred)}</td><td class="status">{r.status}</td>'
-            f"<td>{_h(r.note)}</td></tr>")
+            f"<td>{note}</td></tr>")
 
 
 def _html_table_of_rows(body: str) -> str:
@@ -117,29 +142,31 @@ def _html_table_of_rows(body: str) -> str:
             f"<th>status</th><th>note</th></tr></thead><tbody>{body}</tbody></table>")
 
 
-def _html_rows(rows: Sequence[ComparisonRow]) -> str:
-    return _html_table_of_rows("".join(_html_row(r) for r in rows))
+def _html_rows(rows: Sequence[ComparisonRow], differences: Sequence[ComparisonRow]) -> str:
+    return _html_table_of_rows("".join(_html_row(r, differences) for r in rows))
 
 
 def _html_grouped(items: Sequence[Item]) -> str:
     body = []
+    differences = _differences(items)
     for it in items:
         if it.comparison:
             body.append(f'<tr class="group"><td colspan="5"><a href="#{_h(it.id)}">'
                         f"{_h(it.title)}</a></td></tr>")
-            body += [_html_row(r) for r in it.comparison]
+            body += [_html_row(r, differences) for r in it.comparison]
     return _html_table_of_rows("".join(body))
 
 
 def _html_differences(items: Sequence[Item]) -> str:
+    pairs = [(it, r) for it in items for r in it.comparison if r.status == "differs"]
     entries = [
-        f'<li><a href="#{_h(it.id)}">{_h(r.quantity)}</a>: thesis {_h(r.thesis)}, ours '
-        f"{_h(r.smithpred)}. {_h(r.note)}</li>"
-        for it in items for r in it.comparison if r.status == "differs"
+        f'<li id="difference-{k}"><a href="#{_h(it.id)}">{_h(r.quantity)}</a>: thesis '
+        f"{_h(r.thesis)}, ours {_h(r.smithpred)}. {_h(r.note)}</li>"
+        for k, (it, r) in enumerate(pairs, start=1)
     ]
     if not entries:
         return "<p>No differences.</p>"
-    return f'<ul class="differs">{"".join(entries)}</ul>'
+    return f'<ol class="differs">{"".join(entries)}</ol>'
 
 
 def _html_table(table: DataTable) -> str:
@@ -185,11 +212,13 @@ def report_html(items: Sequence[Item], meta: Mapping[str, Any],
         if it.figure is not None:
             png = pngs.get(it.id) or figure_png(it.figure)
             data = base64.b64encode(png).decode("ascii")
-            parts.append(f'<img alt="{_h(it.title)}" src="data:image/png;base64,{data}">')
+            width = round(float(it.figure.get_size_inches()[0]) * CSS_PX_PER_INCH)
+            parts.append(f'<img alt="{_h(it.title)}" width="{width}" '
+                         f'src="data:image/png;base64,{data}">')
         if it.table is not None:
             parts.append(_html_table(it.table))
         if it.comparison:
-            parts.append(_html_rows(it.comparison))
+            parts.append(_html_rows(it.comparison, _differences(items)))
         links = _file_links(it)
         if links:
             parts.append('<p class="files">Files: ' + ", ".join(

@@ -27,22 +27,34 @@ from .result import ComparisonRow, DataTable, Item
 __all__ = ["OUTPUTS", "position_figure", "position_columns", "position_item"]
 
 OUTPUTS = ("position", "velocity", "torque")
-UNITS = {"position": "position (rad)", "velocity": "velocity (rad/s)", "torque": "torque u"}
+UNITS = {"position": "position (rad)", "velocity": "velocity (rad/s)",
+         "torque": "torque u (N·m)"}
 #: |Cp(jω)| at this ω (rad/s) above this bound counts as a pole at s = 0.
 PROBE_OMEGA = 1e-6
 POLE_BOUND = 1e4
 
 
 def position_figure(t: np.ndarray, curves: Mapping[str, tuple[np.ndarray, dict]],
-                    title: str) -> Figure:
-    """Position, velocity and torque panels; ``curves`` maps a label to (y rows, line style)."""
-    fig, axes = new_figure(1, 3, width=12.0, height=3.8)
+                    title: str,
+                    differences: Mapping[str, tuple[np.ndarray, dict]] | None = None) -> Figure:
+    """Position, velocity and torque panels; ``curves`` maps a label to (y rows, line style).
+
+    With ``differences`` (label to (rows, style), in the colours of ``curves``), a second row
+    of panels shows them: the perturbed minus the nominal response, which the first row cannot
+    resolve when the two coincide to the line width."""
+    rows = 1 if differences is None else 2
+    fig, axes = new_figure(rows, 3, width=11.0, height=3.8 if rows == 1 else 6.9)
     for k, (ax, name) in enumerate(zip(axes[0], OUTPUTS, strict=True)):
         for label, (y, style) in curves.items():
             ax.plot(t, np.asarray(y)[k], label=label, **style)
         if name == "position":
             ax.axhline(1.0, color="k", linewidth=0.6, linestyle=":")
-        style_axes(ax, "time (s)", UNITS[name], legend=k == 0)
+        style_axes(ax, "time (s)" if rows == 1 else "", UNITS[name], legend=k == 0)
+    for k, ax in enumerate(axes[1] if differences is not None else ()):
+        for label, (y, style) in differences.items():
+            ax.plot(t, np.asarray(y)[k], label=label, **style)
+        ax.ticklabel_format(axis="y", style="sci", scilimits=(-2, 3))
+        style_axes(ax, "time (s)", f"Δ {UNITS[OUTPUTS[k]]}", legend=False)
     fig.suptitle(title, fontsize="medium")
     return fig
 
@@ -143,11 +155,15 @@ def position_item(ctx: ThesisContext, approach: str, item_id: str, title: str) -
 
 
 def perturbed_item(ctx: ThesisContext, item_id: str, title: str, arm_true, what: str,
-                   key: str, claim: tuple[str, str], tolerance: float) -> Item:
-    """Figs. 3.13/3.14: both approaches on a perturbed plant, against the nominal responses.
+                   key: str, claim: tuple[str, str], tolerance: float,
+                   detail: str | None = None) -> Item:
+    """Figs. 3.13/3.14: both approaches on a perturbed plant, against the nominal responses,
+    and the differences perturbed − nominal in a second row of panels.
 
     The claim holds when every perturbed position response stays within ``tolerance`` of its
-    nominal response (absolute, for a unit step) and settles within the horizon.
+    nominal response (absolute, for a unit step) and settles within the horizon. ``what``
+    labels the curves; ``detail`` (default ``what``) states the perturbation in the
+    explanation.
     """
     t = ctx.position_time
     curves: dict[str, tuple[np.ndarray, dict]] = {}
@@ -155,6 +171,7 @@ def perturbed_item(ctx: ThesisContext, item_id: str, title: str, arm_true, what:
     results: dict[str, dict[str, float | None]] = {}
     colors = {"direct": "tab:blue", "indirect": "tab:red"}
     deviations = []
+    differences: dict[str, tuple[np.ndarray, dict]] = {}
     for approach in POSITION_P:
         nominal = np.asarray(ctx.position_nominal[approach].y)
         y = np.asarray(ctx.position_response(approach, arm_true).y)
@@ -165,9 +182,10 @@ def perturbed_item(ctx: ThesisContext, item_id: str, title: str, arm_true, what:
         curves[f"{approach}, nominal"] = (nominal, {"color": colors[approach], "linestyle": ":",
                                                      "linewidth": 1.0})
         data[approach] = y
+        differences[f"{approach}: {what} − nominal"] = (y - nominal, {"color": colors[approach]})
         results[approach] = {f"settling_time_s_{key}": float(info.settling_time),
                              f"max_position_deviation_{key}": dev}
-    fig = position_figure(t, curves, f"{what} (dotted: nominal plant)")
+    fig = position_figure(t, curves, f"{detail or what} (dotted: nominal plant)", differences)
     settled = all(np.isfinite(ts) and ts < t[-1] for _, _, ts in deviations)
     holds = settled and all(dev <= tolerance for _, dev, _ in deviations)
     row = claim_row(
@@ -181,7 +199,9 @@ def perturbed_item(ctx: ThesisContext, item_id: str, title: str, arm_true, what:
         id=item_id, kind="figure", title=title,
         explanation=(
             f"Both position controllers (designed for the nominal plant) on the true plant with "
-            f"{what}; dotted, the nominal responses of Figs. 3.11-3.12."),
+            f"{detail or what}; dotted, the nominal responses of Figs. 3.11-3.12. Bottom row: "
+            f"perturbed minus nominal response (largest position difference "
+            f"{fmt(max(d for _, d, _ in deviations), 3)} rad)."),
         data=DataTable.from_columns(position_columns(t, data)),
         figure=fig,
         results={"position": results},
