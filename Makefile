@@ -4,12 +4,12 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: test reproduce bench clean
+.PHONY: test reproduce bench docs clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[test,fast,distributed]'
+	$(BIN)/python -m pip install --quiet -e '.[test,fast,distributed,docs]'
 	touch $(STAMP)
 
 test: $(STAMP)
@@ -22,5 +22,9 @@ reproduce: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py
 
+# HTML documentation (mathematics and API reference) in docs/_build/html; warnings are errors
+docs: $(STAMP)
+	$(BIN)/sphinx-build -W --keep-going -q -b html docs docs/_build/html
+
 clean:
-	rm -rf $(VENV) build dist report .pytest_cache
+	rm -rf $(VENV) build dist report .pytest_cache docs/_build docs/api

@@ -148,7 +148,7 @@ def pd_disturbance_controller(K_hat: float, L: float, filter_ratio: float = 0.1)
     ``Td = L/4``, ``s = −2/L`` and ``K0 = 4/(e² K̂ L)``: twice the decay rate of the
     proportional rule. The neutral root chain of this equation lies at
     ``Re s = ln(k Td)/L = −2/L`` as well (approached from the left), and no root lies to the
-right of ``−2/L`` (checked by the argument principle in the tests). A filter
+    right of ``−2/L`` (checked by the argument principle in the tests). A filter
     ``Tf = filter_ratio · Td`` (needed for a proper controller) moves the roots somewhat to the
     right (for ``filter_ratio = 0.1``, ``K̂ = 20``, ``L = 0.2``: about ``−7.5 ± 3.1j`` instead of
     ``−10``; the proportional rule gives ``−5``).
