@@ -1,4 +1,5 @@
-"""Velocity design speed and accuracy: the linear interpolation solve (MATH.md §3) and the loop."""
+"""Velocity design speed and accuracy: the linear interpolation solve
+(docs/math/internal-model-design.md) and the loop."""
 
 from __future__ import annotations
 
@@ -45,7 +46,8 @@ def main() -> str:
     text = "\n".join([
         "## Velocity design (internal-model interpolation)",
         "",
-        "One linear solve per design; r real equations (MATH.md §3). Time is the best of 5.",
+        "One linear solve per design; r real equations (docs/math/internal-model-design.md). "
+        "Time is the best of 5.",
         "",
         "| r | type | sinusoids | design (ms) | cond (equilibrated) | max relative residual |",
         "|---|---|---|---|---|---|",

@@ -59,7 +59,7 @@ def test_disturbance_rejection_properties(arm, cv_232, cv_233):
 
 
 def test_nominal_complementary_sensitivity(design_232):
-    # nominal rigid plant: T0 = C0/(s + C0) e^(-Td s) (MATH.md §2)
+    # nominal rigid plant: T0 = C0/(s + C0) e^(-Td s) (docs/math/smith-predictor.md)
     plant = sp.tf([20.0], [1.0, 0.0]) * sp.delay(0.2)
     T = sp.complementary_sensitivity(plant, sp.SmithPredictor(design_232, 20.0))
     c0 = _c0(design_232, S)

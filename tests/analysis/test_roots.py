@@ -35,7 +35,8 @@ def test_lambert_w_roots(K, L):
 
 
 def test_hidden_root_dropped_unless_asked():
-    # MATH.md §2: the realisation of the 2.3.1 loop has the roots {0 (hidden), -1, -1}; its
+    # docs/math/smith-predictor.md: the realisation of the 2.3.1 loop has the roots
+    # {0 (hidden), -1, -1}; its
     # characteristic function is s (s + 1)^2 exactly (the delays cancel in the nominal case)
     P, Cv = block_smith_loop_gain()
     loop = sp.feedback(P * Cv)
@@ -47,7 +48,7 @@ def test_hidden_root_dropped_unless_asked():
 @pytest.mark.parametrize("fixture", ["design_232", "design_233"])
 def test_rigid_nominal_loop_has_exactly_the_designed_poles(fixture, request):
     # nominal rigid plant 20/s e^(-0.2 s), no inverse filter: T0 = C0/(s + C0) e^(-Td s) and the
-    # closed-loop poles are -a (double) and the free poles (MATH.md §3)
+    # closed-loop poles are -a (double) and the free poles (docs/math/internal-model-design.md)
     design = request.getfixturevalue(fixture)
     loop = sp.velocity_loop(sp.tf([20.0], [1.0, 0.0]) * sp.delay(0.2),
                             sp.SmithPredictor(design, 20.0))

@@ -62,7 +62,8 @@ def test_imaginary_axis_poles_are_not_stable():
 
 
 def test_hidden_root_of_the_fir_realisation_is_not_counted():
-    # MATH.md §2: (1/s)(1 - e^(-0.2 s)) inside the 2.3.1 loop gives χ(0) = 0, no pole at 0
+    # docs/math/smith-predictor.md: (1/s)(1 - e^(-0.2 s)) inside the 2.3.1 loop gives χ(0) = 0,
+    # no pole at 0
     P, Cv = block_smith_loop_gain()
     report = stability_report(sp.feedback(P * Cv))
     assert report.stable

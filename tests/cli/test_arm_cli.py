@@ -170,7 +170,8 @@ def test_design_of_a_modified_arm_meets_its_interpolation_conditions(modified_ar
     Td_hat = 0.15
 
     def F(s: complex) -> complex:
-        # F(s) = s·den(C0) + num(C0)(1 - e^(-T̂d s)): Cv has a pole wherever F vanishes (MATH §3)
+        # F(s) = s·den(C0) + num(C0)(1 - e^(-T̂d s)): Cv has a pole wherever F vanishes
+        # (docs/math/internal-model-design.md)
         return s * np.polyval(den, s) + np.polyval(num, s) * (1 - np.exp(-Td_hat * s))
 
     scale = np.max(np.abs(num))

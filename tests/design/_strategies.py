@@ -35,7 +35,8 @@ def design_problem(draw, max_equations: int = 7):
 
 
 def t0_reference(problem: dict, N: np.ndarray, s: np.ndarray, Td: float) -> np.ndarray:
-    """T0 of MATH.md §3 written out: ((a s + a²) D + s N)/((s + a)² D) · e^(−Td s)."""
+    """T0 of docs/math/internal-model-design.md written out:
+    ((a s + a²) D + s N)/((s + a)² D) · e^(−Td s)."""
     a = problem["a"]
     D = np.real(np.poly(problem["free_poles"])) if problem["free_poles"] else np.array([1.0])
     Ds, Ns = np.polyval(D, s), np.polyval(N, s)

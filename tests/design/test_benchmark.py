@@ -1,4 +1,4 @@
-"""The Matausek–Mićić benchmark controller (thesis Fig. 3.1, MATH.md §9).
+"""The Matausek–Mićić benchmark controller (thesis Fig. 3.1, docs/math/benchmark.md).
 
 References: closed forms y/r = e^(−Ls)/(Tr s + 1) and y/d = P/(1 + C_d P)(1 − e^(−Ls)/(Tr s + 1)),
 the two-degree-of-freedom formulas Csp(1 + C_d Gm), C_d + Csp(1 + C_d Gm) evaluated with numpy,

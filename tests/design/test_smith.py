@@ -82,7 +82,7 @@ def test_nominal_loop_2_3_3_and_disturbance_rejection():
     loop = velocity_loop(P, c)
     assert loop.input_names == ("r", "d") and loop.output_names == ("y", "u")
     C0 = c0_of(d)
-    T0 = C0(S) / (S + C0(S)) * np.exp(-0.2 * S)  # MATH.md §2, nominal case
+    T0 = C0(S) / (S + C0(S)) * np.exp(-0.2 * S)  # docs/math/smith-predictor.md, nominal case
     np.testing.assert_allclose(loop["y", "r"].evaluate(S), T0, rtol=1e-10)
     Ps, Cv = 20.0 / S * np.exp(-0.2 * S), cv1_reference(C0, 20.0, 0.2, S)
     # 3.2.2: T_yd = P/(1 + P Cv); u/r = Cv/(1 + P Cv); u/d = −P Cv/(1 + P Cv)
@@ -109,7 +109,8 @@ def test_reference_filter_only_changes_r_to_y():
 
 
 def test_flexible_arm_loop_tends_to_T0_as_eps_vanishes():
-    # modes_hat = the true arm, K̂ = K, T̂d = Td: y/r = T0·H + O(ε) at low frequency (MATH.md §2)
+    # modes_hat = the true arm, K̂ = K, T̂d = Td: y/r = T0·H + O(ε) at low frequency
+    # (docs/math/smith-predictor.md)
     d = constant_sinusoid_rejection(1.0, 2.0, 3.0, 1.5, 0.2)
     w = np.array([0.05, 0.3, 1.0, 2.0, 5.0])
     H = sp.reference_filter(design=d)
@@ -150,7 +151,7 @@ def test_shared_realisation_is_used():
     mm = sp.design.matausek_micic(20.0, 0.2, 2.0)  # two-degree-of-freedom, with .system
     loop = velocity_loop(P, mm)
     assert loop.nstates == P.nstates + mm.system.nstates
-    # MATH.md §9: nominally y/r = e^(−L s)/(Tr s + 1)
+    # docs/math/benchmark.md: nominally y/r = e^(−L s)/(Tr s + 1)
     np.testing.assert_allclose(loop["y", "r"].evaluate(S), np.exp(-0.2 * S) / (2.0 * S + 1),
                                rtol=1e-10)
     # a 1-DOF object whose two paths are the same object is realised once as well

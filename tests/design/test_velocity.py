@@ -1,4 +1,5 @@
-"""Internal-model velocity designs: MATH.md §3, thesis 2.3.1-2.3.4 and their examples in 3.1/3.4."""
+"""Internal-model velocity designs: docs/math/internal-model-design.md, thesis 2.3.1-2.3.4 and
+their examples in 3.1/3.4."""
 
 from __future__ import annotations
 
@@ -189,7 +190,8 @@ def test_cv_has_the_internal_model_poles(problem):
 
 @given(design_problem(max_equations=5))
 def test_nominal_closed_loop_is_T0(problem):
-    # plant known exactly (K/s e^(−Td s), no flexible modes, modes_hat=None): y/r = T0 (MATH.md §3)
+    # plant known exactly (K/s e^(−Td s), no flexible modes, modes_hat=None): y/r = T0
+    # (docs/math/internal-model-design.md)
     K, T = 3.0, problem["Td_hat"]
     d = internal_model_design(**problem)
     loop = sp.velocity_loop(sp.tf([K], [1, 0]) * sp.delay(T), sp.SmithPredictor(d, K))

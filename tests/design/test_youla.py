@@ -26,7 +26,8 @@ def test_bezout_identity(a):
 
 @given(st.floats(0.1, 10.0), st.floats(-5, 5), st.floats(-5, 5), st.floats(0.2, 6.0))
 def test_c0_places_the_loop_poles(a, n1, n0, p):
-    # (2.8) and MATH.md §3: s + C0 = (s + a)²/(s + a − Q), so 1/(1 + C0/s) has poles −a, −a, −p
+    # (2.8) and docs/math/internal-model-design.md: s + C0 = (s + a)²/(s + a − Q), so
+    # 1/(1 + C0/s) has poles −a, −a, −p
     Q = control.tf([n1, n0], [1.0, p])
     C0 = c0_from_q(a, Q)
     q = (n1 * S + n0) / (S + p)

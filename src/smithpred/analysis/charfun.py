@@ -1,7 +1,7 @@
 """The characteristic function of a DelayLTI realisation and its retarded (delay-differential) form.
 
 For the LFT realisation ``x' = A x + B2 w``, ``z = C2 x + D22 w``, ``w_i(t) = z_i(t − τ_i)``
-(inputs set to zero), the characteristic function is (``../shared/design/MATH.md`` §1)
+(inputs set to zero), the characteristic function is (``docs/math/delay-systems.md``)
 
 .. math::
 

@@ -1,4 +1,5 @@
-"""Parameter families of the flexible arm for robustness studies (thesis 3.3, MATH.md §8).
+"""Parameter families of the flexible arm for robustness studies (thesis 3.3,
+``docs/math/robust-stability.md``).
 
 A :class:`PlantFamily` holds a nominal :class:`~smithpred.FlexibleArm` and a table of parameter
 values (one row per member, one column per parameter name of

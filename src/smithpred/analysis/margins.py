@@ -1,4 +1,5 @@
-"""Gain, phase, delay and vector margins of SISO loops with delays (thesis 3.3, MATH.md §7).
+"""Gain, phase, delay and vector margins of SISO loops with delays (thesis 3.3,
+``docs/math/margins.md``).
 
 For the loop gain ``G = P·Cv`` (3.3):
 

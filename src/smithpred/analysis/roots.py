@@ -9,7 +9,7 @@ characteristic roots with spectral accuracy. Each is refined by Newton's method 
 ``det T(s) = det(sI − A − Σ A_k e^(−sθ_k))`` (the retarded form, :func:`.charfun.retarded_form`;
 step ``1/tr(T(s)^(-1) T'(s))``). Refined roots are grouped, their multiplicity taken from the
 argument principle on a small circle, roots that are not poles of the transfer matrix (hidden
-modes of the realisation, ``../shared/design/MATH.md`` §2) set apart, and the result checked by
+modes of the realisation, ``docs/math/smith-predictor.md``) set apart, and the result checked by
 the argument principle on a line just left of the ``n``-th root.
 """
 

@@ -17,7 +17,7 @@ Roots on the imaginary axis (within ``r`` of it) are classified separately: a ro
 of the transfer matrix makes the system not stable (marginal); a root that no input-output
 transfer function sees is a *hidden mode* of the realisation and is not counted. The typical
 hidden mode is the root at ``s = 0`` that the FIR block ``(1/s)(1 − e^(−T̂d s))`` of the Smith
-predictor acquires when realised as an integrator and a delay (``../shared/design/MATH.md`` §2):
+predictor acquires when realised as an integrator and a delay (``docs/math/smith-predictor.md``):
 the loop as implemented with a true FIR (a window sum) does not have it. A root is a pole when
 ``‖G(s0 + δ)‖`` grows by more than a factor of 3 as ``δ`` shrinks from ``10^-3`` to ``10^-4``
 (times ``1 + |s0|``): a pole of order m grows by ``10^m``, a removable point not at all.
@@ -192,7 +192,7 @@ def is_stable(system: Any) -> bool:
 
     True when no characteristic root lies in the closed right half plane, except hidden modes on
     the imaginary axis that no input-output transfer function sees (such as the root at 0 of the
-    Smith predictor's FIR block realised with an integrator, ``../shared/design/MATH.md`` §2).
+    Smith predictor's FIR block realised with an integrator, ``docs/math/smith-predictor.md``).
     Never inferred from margins; see :func:`stability_report` for the method and the counts.
 
     Examples

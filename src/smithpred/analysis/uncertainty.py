@@ -1,6 +1,7 @@
 """Multiplicative uncertainty and robust stability of parameter families (thesis (3.5)-(3.6)).
 
-A true plant ``P = P0 (1 + Δm)`` (3.5) has ``Δm(jω) = P(jω)/P0(jω) − 1`` (MATH.md §8). The
+A true plant ``P = P0 (1 + Δm)`` (3.5) has ``Δm(jω) = P(jω)/P0(jω) − 1``
+(``docs/math/robust-stability.md``). The
 nominal controller keeps it stable if ``|Δm(jω)| < 1/|T0(jω)|`` for all ω (3.6), ``T0`` the
 nominal complementary sensitivity ``G0/(1 + G0)`` of the feedback loop (3.3); (3.6) is a
 sufficient condition (the small-gain theorem, for stable ``Δm`` with the same unstable poles).

@@ -1,7 +1,7 @@
 """The Matausek–Mićić modified Smith predictor, the thesis's benchmark (Fig. 3.1).
 
 The thesis gives neither the structure's equations nor its parameters; this is the
-reconstruction of ``../shared/design/MATH.md`` §9 (three tuning parameters: model velocity gain
+reconstruction of ``docs/math/benchmark.md`` (three tuning parameters: model velocity gain
 ``Kv = K̂``, dead time ``L``, set-point time constant ``Tr``; plus a disturbance controller):
 
 .. math::
@@ -282,7 +282,7 @@ def _block_diagram(K_hat: float, L: float, Tr: float, Cd: DelayLTI,
 
 def matausek_micic(K_hat: float, L: float, Tr: float, disturbance_controller: Any = None,
                    modes_hat: Any = None, eps: float = 1e-3) -> MatausekMicic:
-    """The Matausek–Mićić modified Smith predictor (MATH.md §9, thesis Fig. 3.1).
+    """The Matausek–Mićić modified Smith predictor (docs/math/benchmark.md, thesis Fig. 3.1).
 
     Parameters
     ----------

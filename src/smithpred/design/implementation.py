@@ -9,14 +9,14 @@ approximant P_n = N_n/D_n. Then (1 − P_n)/s = (D_n − N_n)/(s D_n) is rationa
 a rational function of degree deg C0 + n whose coefficients are formed directly from the two
 low-order polynomials.
 
-Which properties survive (``../shared/design/MATH.md`` §5, checked here):
+Which properties survive (``docs/math/pade.md``, checked here):
 
 * Since P_n − e^(−T̂d s) = O(s^(2n+1)), F_pade = s + C0(1 − P_n) agrees with
   F = s + C0(1 − e^(−T̂d s)) up to s^(2n). A pole of Cv of order m0 at 0 (F has a zero of order
   m0 + 1) is therefore kept exactly for m0 ≤ 2n (type 1 and 2 already with n = 1), and the
   low-frequency gain (the residue lim s^m0 Cv1, or the DC gain for m0 = 0) is kept exactly for
-  m0 + 1 ≤ 2n. (MATH.md §5 states type 2 is kept "for n ≥ 2"; it is kept already for n = 1, but
-  with a residue off by 0.08% for the 2.3.2 example.)
+  m0 + 1 ≤ 2n. (Type 2 is thus kept already for n = 1, but with a residue off by 0.08% for the 2.3.2
+  example.)
 * The poles at ±jω_i are only approximately kept: :attr:`PadeImplementation.sinusoid_poles`
   reports where they moved. For the 2.3.3 example of 3.1 (ω_d = 1.5, T̂d = 0.2) Padé(2) moves
   them by 2.6e-6 rad/s, to 2.56e-6 ± 1.5000006j (just right of the axis); Padé(1) by 1.7e-3,

@@ -1,6 +1,7 @@
 """Interpolation conditions of the internal-model design, solved as one linear system.
 
-``../shared/design/MATH.md`` §3. Let F(s) = s + C0(s)(1 − e^(−T̂d s)); Cv of (2.3) has a pole of
+``docs/math/internal-model-design.md``. Let F(s) = s + C0(s)(1 − e^(−T̂d s)); Cv of (2.3) has a
+pole of
 order m at s0 ≠ 0 iff F has a zero of order m there, and a pole of order m at 0 iff F has a zero of
 order m + 1 at 0 (F(0) = 0 always). With C0 = (a s + a² + s Q)/(s + a − Q) (2.8) and Q = N/D,
 multiplying F by (s + a − Q)·D gives a function that is linear in N:
@@ -158,7 +159,7 @@ def _equilibrated(M: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 def solve_numerator(
     a: float, Td_hat: float, D: np.ndarray, conditions: tuple[InterpolationCondition, ...]
 ) -> tuple[np.ndarray, float]:
-    """Solve the interpolation conditions for N (deg N = r − 1), MATH.md §3.
+    """Solve the interpolation conditions for N (deg N = r − 1), docs/math/internal-model-design.md.
 
     Parameters
     ----------

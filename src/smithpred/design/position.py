@@ -18,7 +18,7 @@ demand ``r_v``) are built on it:
   controller for ``1/s`` with ``p`` in place of ``a``.
 
 Both give a nominal position loop ``T_p`` whose poles are those of the velocity loop (−a double
-for 2.3.1) and −p (double) (``../shared/design/MATH.md`` §6).
+for 2.3.1) and −p (double) (``docs/math/position-control.md``).
 
 Derivation of (2.39), checked numerically in ``tests/design/test_position.py``. Write
 ``C0 = c_n/c_d`` for the velocity controller, so ``P_p1 = n/d`` with ``n = c_n`` and
@@ -324,7 +324,8 @@ def position_indirect(velocity_design: Any, p: float,
 
 def position_loop(plant: Any, velocity_controller: Any, position_design: PositionDesign,
                   H: Any = None) -> DelayLTI:
-    """The hierarchical position loop of Fig. 2.5 with the real plant (MATH.md §6).
+    """The hierarchical position loop of Fig. 2.5 with the real plant
+    (``docs/math/position-control.md``).
 
     ``torque = velocity_controller(r_v, velocity)``, ``velocity = P (torque + d)``,
     ``position = ∫ velocity``, ``r_v = Cp (H r_p − position)``.

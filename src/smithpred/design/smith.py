@@ -8,7 +8,7 @@ simulation from rest, but its realisation has a hidden root at s = 0 (the integr
 unobservable and uncontrollable from every input-output pair once the delayed copy is
 subtracted; with the plant's integrator, the loop then admits a continuum of equilibria no input
 excites). Transfer functions, frequency responses and simulations from rest are unaffected;
-stability verdicts must be those of the loop with a true FIR (``../shared/design/MATH.md`` §2) and
+stability verdicts must be those of the loop with a true FIR (``docs/math/smith-predictor.md``) and
 belong to :mod:`smithpred.analysis`.
 
 Controller protocol

@@ -1,6 +1,7 @@
 """Velocity-loop designs: the general internal-model design and the thesis's 2.3.1-2.3.4.
 
-``../shared/design/MATH.md`` §3. The designer chooses a (closed-loop poles at −a, double), the
+``docs/math/internal-model-design.md``. The designer chooses a (closed-loop poles at −a, double),
+the
 disturbances to reject (type m0 for polynomial disturbances of degree < m0, sinusoids ω_i with
 multiplicities m_i) and the other closed-loop poles (the roots of D). One linear solve gives
 Q = N/D, C0 from (2.8) and the nominal closed loop
@@ -50,7 +51,7 @@ __all__ = [
 
 @dataclass(frozen=True, eq=False)
 class VelocityDesign:
-    """Result of an internal-model velocity design (MATH.md §3).
+    """Result of an internal-model velocity design (docs/math/internal-model-design.md).
 
     Attributes
     ----------
@@ -122,7 +123,8 @@ class VelocityDesign:
         return np.real(np.poly(self.closed_loop_poles))
 
     def nominal_T0(self, Td: float | None = None) -> DelayLTI:
-        """T0(s) = C0/(s + C0) · e^(−Td s), the nominal closed loop (2.11), MATH.md §2-§3.
+        """T0(s) = C0/(s + C0) · e^(−Td s), the nominal closed loop (2.11)
+        (``docs/math/smith-predictor.md``, ``docs/math/internal-model-design.md``).
 
         ``Td`` defaults to :attr:`Td_hat` (the nominal case Td = T̂d).
         """
@@ -259,7 +261,8 @@ def internal_model_design(
     sinusoids: Sequence[tuple[float, int]] = (),
     free_poles: Sequence[complex] = (),
 ) -> VelocityDesign:
-    """General internal-model design of C0 for the Smith predictor (2.3), MATH.md §3.
+    """General internal-model design of C0 for the Smith predictor (2.3),
+    ``docs/math/internal-model-design.md``.
 
     Parameters
     ----------

@@ -6,7 +6,7 @@ With the coprime factors Np = 1/(s + a), Dp = s/(s + a) (a > 0) and the Bezout p
     C0 = (X + Dp Q)/(Y − Np Q) = (a s + a² + s Q)/(s + a − Q),   Q stable and proper.
 
 Then s + C0 = (s + a)²/(s + a − Q), so with Q = N/D the loop 1/(1 + C0/s) has the poles −a
-(double) and the roots of D (``../shared/design/MATH.md`` §3).
+(double) and the roots of D (``docs/math/internal-model-design.md``).
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Interconnection of DelayLTI systems, all in state space (``../shared/design/MATH.md`` §1).
+"""Interconnection of DelayLTI systems, all in state space (``docs/math/delay-systems.md``).
 
 Every connection is built from three exact operations on the LFT form: block-diagonal
 :func:`append` (states, inputs, outputs and delays stacked), static input/output maps, and

@@ -14,7 +14,7 @@ closed by :math:`w_i(t) = z_i(t - \\tau_i)`. Its transfer matrix is
     G(s) = P_{11}(s) + P_{12}(s)\\,\\Delta(s)\\,(I - P_{22}(s)\\Delta(s))^{-1} P_{21}(s),\\quad
     \\Delta(s) = \\mathrm{diag}(e^{-s\\tau_i}),
 
-which is exact for any block diagram with delays inside loops (``../shared/design/MATH.md`` §1).
+which is exact for any block diagram with delays inside loops (``docs/math/delay-systems.md``).
 A rational system is a DelayLTI with no delays.
 """
 

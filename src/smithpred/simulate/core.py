@@ -7,7 +7,7 @@ between internal steps — never a Padé approximation. The internal step is cho
 (its frequency content seen by the delays, the smallest delay, the requested tolerance) and
 aligned with the output grid and, whenever possible, with every delay, so that the discontinuities
 travelling along the delays (at ``0, τ_i, τ_i + τ_j, ...``) fall on internal grid points. The
-output grid therefore does not change the accuracy. See ``../shared/design/MATH.md`` §1 for the
+output grid therefore does not change the accuracy. See ``docs/math/delay-systems.md`` for the
 LFT form and :mod:`smithpred.simulate._discretise` for the numerics.
 """
 

@@ -7,8 +7,9 @@ multiplicative uncertainties Δm; "all of these |Δm(jω)| (red lines) remain be
 
 Computed with analysis.robust_stability: the 16 one-at-a-time members and all 2^8 = 256 corners
 of the box, each with the small-gain test (3.6) on a frequency grid and an exact closed-loop
-stability verdict. The benchmark is the reconstruction of MATH.md §9 with the design layer's
-default (PD) disturbance controller, so its verdict is only as good as that reconstruction.
+stability verdict. The benchmark is the reconstruction of ``docs/math/benchmark.md`` with the
+design layer's default (PD) disturbance controller, so its verdict is only as good as that
+reconstruction.
 """
 
 from __future__ import annotations
@@ -88,7 +89,7 @@ def build(ctx: ThesisContext) -> Item:
             f"{i} {results[i]['corners_unstable_count']}" for i in PROPOSED),
         not mm["corners_closed_loop_stable"],
         why="Every corner of the ±20 % box is stable with the reconstructed benchmark.",
-        note="Depends on the reconstructed benchmark (MATH.md §9), whose structure and "
+        note="Depends on the reconstructed benchmark (docs/math/benchmark.md), whose structure and "
              "disturbance controller the thesis does not give: with the default PD disturbance "
              f"controller {mm['corners_unstable_count']} corners are unstable, with the "
              f"proportional rule K0 = 1/(e K̂ L) {unstable_p}."))

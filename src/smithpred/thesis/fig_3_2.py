@@ -8,8 +8,8 @@ settles the attribution (see the comparison rows): 5.1 s is 2.3.3 and 8.46 s is 
 H = 1/(1 + s/0.5) alone the 2.3.2 response cannot settle (2 %) before ln 50/0.5 ≈ 7.8 s plus
 the delay, so 5.1 s cannot be 2.3.2's.
 
-The benchmark's Tr was calibrated from the 13.12 s (MATH.md §9, design.benchmark), so that row
-agrees by construction.
+The benchmark's Tr was calibrated from the 13.12 s (``docs/math/benchmark.md``,
+design.benchmark), so that row agrees by construction.
 """
 
 from __future__ import annotations

@@ -5,7 +5,7 @@ compared: the static gain is compensated by K1p, and "the overall controllers in
 at desired locations". The second claim holds exactly for the poles at s = 0 (the rational
 (1 − Padé(s))/s equals T̂d at 0, keeping type 1 and, for order ≥ 2, type 2) but only
 approximately for the ±jω_d poles of 2.3.3/2.3.4: (1 − Padé(jω_d))/(jω_d) ≠
-(1 − e^(−jω_d T̂d))/(jω_d), so those poles move (MATH.md §5).
+(1 − e^(−jω_d T̂d))/(jω_d), so those poles move (docs/math/pade.md).
 """
 
 from __future__ import annotations
