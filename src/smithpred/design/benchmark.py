@@ -1,7 +1,7 @@
 """The Matausek–Mićić modified Smith predictor, the thesis's benchmark (Fig. 3.1).
 
 The thesis gives neither the structure's equations nor its parameters; this is the
-reconstruction of ``../shared/design/MATH.md`` §9 (three tuning parameters: model velocity gain
+reconstruction of ``docs/math/benchmark.md`` (three tuning parameters: model velocity gain
 ``Kv = K̂``, dead time ``L``, set-point time constant ``Tr``; plus a disturbance controller):
 
 .. math::
@@ -148,7 +148,7 @@ def pd_disturbance_controller(K_hat: float, L: float, filter_ratio: float = 0.1)
     ``Td = L/4``, ``s = −2/L`` and ``K0 = 4/(e² K̂ L)``: twice the decay rate of the
     proportional rule. The neutral root chain of this equation lies at
     ``Re s = ln(k Td)/L = −2/L`` as well (approached from the left), and no root lies to the
-right of ``−2/L`` (checked by the argument principle in the tests). A filter
+    right of ``−2/L`` (checked by the argument principle in the tests). A filter
     ``Tf = filter_ratio · Td`` (needed for a proper controller) moves the roots somewhat to the
     right (for ``filter_ratio = 0.1``, ``K̂ = 20``, ``L = 0.2``: about ``−7.5 ± 3.1j`` instead of
     ``−10``; the proportional rule gives ``−5``).
@@ -282,7 +282,7 @@ def _block_diagram(K_hat: float, L: float, Tr: float, Cd: DelayLTI,
 
 def matausek_micic(K_hat: float, L: float, Tr: float, disturbance_controller: Any = None,
                    modes_hat: Any = None, eps: float = 1e-3) -> MatausekMicic:
-    """The Matausek–Mićić modified Smith predictor (MATH.md §9, thesis Fig. 3.1).
+    """The Matausek–Mićić modified Smith predictor (docs/math/benchmark.md, thesis Fig. 3.1).
 
     Parameters
     ----------
