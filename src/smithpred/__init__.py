@@ -5,9 +5,10 @@ The method of Taşdelen (Bilkent, 2013), with exact time delays: see README.md.
 
 from importlib.metadata import PackageNotFoundError, version
 
-from . import analysis, design, errors, limits
+from . import analysis, design, digital, errors, limits
 from .analysis import *  # noqa: F403
 from .design import SmithPredictor, position_loop, reference_filter, velocity_loop
+from .digital import DiscreteController, SampledLoop, discretise, sampled_loop
 from .limits import Limits
 from .lti import (
     DelayLTI,
@@ -81,3 +82,4 @@ __all__ = [
     "vstack",
 ]
 __all__ += ["analysis", *analysis.__all__]
+__all__ += ["digital", "DiscreteController", "SampledLoop", "discretise", "sampled_loop"]

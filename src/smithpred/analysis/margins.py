@@ -34,7 +34,7 @@ from ..lti import feedback
 from .nyquist import loop_frequency_grid, siso
 from .stability import is_stable
 
-__all__ = ["GainCrossover", "Margins", "PhaseCrossover", "margins"]
+__all__ = ["GainCrossover", "Margins", "PhaseCrossover", "margins", "margins_of_response"]
 
 
 @dataclass(frozen=True)
@@ -156,19 +156,35 @@ def margins(G: Any, omega_min: float | None = None, omega_max: float | None = No
     """
     sys = siso(G)
     w = loop_frequency_grid(sys, omega_min, omega_max)
-    g = sys.frequency_response(w)
+    return margins_of_response(sys.frequency_response, w, stable=is_stable(feedback(sys)))
 
+
+def margins_of_response(response, w: np.ndarray, *, stable: bool) -> Margins:
+    """The margins of a loop gain given by its frequency response (the machinery of
+    :func:`margins`, for loop gains that are not DelayLTIs, e.g. a sampled-data loop).
+
+    Parameters
+    ----------
+    response : callable
+        ``response(omega_array) -> complex array``, the loop gain at those frequencies (rad/s).
+    w : numpy.ndarray
+        Increasing grid fine enough to bracket every crossover.
+    stable : bool
+        The loop's exact stability verdict (reported as ``Margins.stable``).
+    """
+    w = np.asarray(w, float)
+    g = response(w)
     with np.errstate(divide="ignore"):
         logmag = np.log(np.abs(g))
     i = _brackets(logmag)
-    wc = _illinois(lambda x: np.log(np.abs(sys.frequency_response(x))), w[i], w[i + 1])
-    pm = np.angle(-sys.frequency_response(wc)) if wc.size else np.zeros(0)
+    wc = _illinois(lambda x: np.log(np.abs(response(x))), w[i], w[i + 1])
+    pm = np.angle(-response(wc)) if wc.size else np.zeros(0)
     crossings = [GainCrossover(float(x), math.degrees(p), float(np.mod(p, 2 * np.pi) / x))
                  for x, p in zip(wc, pm, strict=True)]
     i = _brackets(g.imag)
     i = i[(g.real[i] < 0) | (g.real[i + 1] < 0)]
-    wp = _illinois(lambda x: sys.frequency_response(x).imag, w[i], w[i + 1])
-    values = sys.frequency_response(wp) if wp.size else np.zeros(0, dtype=complex)
+    wp = _illinois(lambda x: response(x).imag, w[i], w[i + 1])
+    values = response(wp) if wp.size else np.zeros(0, dtype=complex)
     keep = (values.real < 0) & (np.abs(values.imag) <= 1e-6 * np.abs(values))
     phase = [PhaseCrossover(float(x), float(1.0 / abs(v)))
              for x, v in zip(wp[keep], values[keep], strict=True)]
@@ -177,7 +193,7 @@ def margins(G: Any, omega_min: float | None = None, omega_max: float | None = No
     lower = max(below, key=lambda p: p.gain_factor) if below else None
     upper = min(above, key=lambda p: p.gain_factor) if above else None
     worst = min(crossings, key=lambda c: abs(c.phase_margin_deg)) if crossings else None
-    vm, wvm = _vector_margin(sys, w, g)
+    vm, wvm = _vector_margin(response, w, g)
     return Margins(
         gain_margin_lower=lower.gain_factor if lower else None,
         gain_margin_lower_frequency=lower.frequency if lower else None,
@@ -190,17 +206,17 @@ def margins(G: Any, omega_min: float | None = None, omega_max: float | None = No
         delay_margin_s=min((c.delay_margin_s for c in crossings), default=math.inf),
         vector_margin=vm,
         vector_margin_frequency=wvm,
-        stable=is_stable(feedback(sys)),
+        stable=stable,
     )
 
 
-def _vector_margin(sys, w: np.ndarray, g: np.ndarray) -> tuple[float, float]:
+def _vector_margin(response, w: np.ndarray, g: np.ndarray) -> tuple[float, float]:
     dist = np.abs(1.0 + g)
     i = int(np.nanargmin(dist))
     lo, hi = math.log(w[max(i - 1, 0)]), math.log(w[min(i + 1, w.size - 1)])
     if hi <= lo:
         return float(dist[i]), float(w[i])
-    res = minimize_scalar(lambda x: abs(1.0 + complex(sys.evaluate(1j * math.exp(x)))),
+    res = minimize_scalar(lambda x: abs(1.0 + complex(response(np.array([math.exp(x)]))[0])),
                           bounds=(lo, hi), method="bounded",
                           options={"xatol": 1e-12})
     if res.fun < dist[i]:
