@@ -88,7 +88,7 @@ def test_bad_plants_and_controllers(dc_1ms, thesis):
 def test_work_is_bounded(thesis, dc_1ms):
     tight = sp.Limits(max_memory_bytes=10_000)
     with pytest.raises(sp.errors.WorkLimitError):
-        sp.sampled_loop(thesis["arm"], dc_1ms, limits=tight).is_stable
+        _ = sp.sampled_loop(thesis["arm"], dc_1ms, limits=tight).is_stable
     with pytest.raises(sp.errors.WorkLimitError):
         sp.sampled_loop(thesis["arm"], dc_1ms, limits=sp.Limits(max_simulation_steps=10)
                         ).simulate(np.linspace(0, 1, 11))

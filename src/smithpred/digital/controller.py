@@ -172,11 +172,13 @@ class DiscreteController:
         return _step(self._state, float(r), float(y))
 
     def export_c(self, out_dir: Any, name: str = "smithpred_controller",
-                 precision: str = "double", *, plant: Any = None) -> Any:
+                 precision: str = "double", *, plant: Any = None,
+                 n_vectors: int = 100_000) -> Any:
         """Write the C99 controller, test vectors and test program (:func:`.export.export_c`)."""
         from .export import export_c
 
-        return export_c(self, out_dir, name=name, precision=precision, plant=plant)
+        return export_c(self, out_dir, name=name, precision=precision, plant=plant,
+                        n_vectors=n_vectors)
 
     def to_json(self, path: Any) -> None:
         """Write :attr:`coefficients` to ``path``."""

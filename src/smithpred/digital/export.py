@@ -31,8 +31,8 @@ from typing import Any
 import numpy as np
 
 from ..errors import InvalidParameterError
-from ..plant import FlexibleArm
 from ..lti import series, tf
+from ..plant import FlexibleArm
 from .controller import DiscreteController, _new_state, _step
 from .plant_sampling import sample_plant
 
@@ -110,7 +110,6 @@ void {name}_reset({name}_state *s);
 
 
 def _source(c: DiscreteController, name: str, precision: str) -> str:
-    ctype = _TYPES[precision][0]
     T = f"{name}_real"
     n_h, n_c, n_r = len(c.reference_sections), len(c.c0_sections), len(c.inverse_sections)
     arrays = _array("C0", c.c0_sections, precision, T) + _array("INV", c.inverse_sections,
