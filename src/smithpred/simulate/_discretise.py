@@ -20,6 +20,8 @@ Every derivative is stored scaled, ``h^r z^{(r)}``. Discontinuities that travel 
 
 from __future__ import annotations
 
+import hashlib
+from collections import OrderedDict
 from dataclasses import dataclass
 from functools import lru_cache
 from math import comb, factorial
@@ -29,7 +31,7 @@ from scipy.linalg import expm
 
 from ..lti import DelayLTI
 
-__all__ = ["Discretisation", "choose_step", "discretise", "HERMITE_ORDER"]
+__all__ = ["Discretisation", "StepBound", "choose_step", "discretise", "cached", "HERMITE_ORDER"]
 
 #: Number of exact derivatives ``m`` kept at each end of a step (interpolant degree ``2m + 1``).
 HERMITE_ORDER = 4
@@ -107,7 +109,28 @@ def _gamma(A: np.ndarray, blocks: list[tuple[np.ndarray, int]], length: float,
     return E[:n, :n], out
 
 
-def choose_step(sys: DelayLTI, tol: float, m: int = HERMITE_ORDER) -> float:
+@dataclass(frozen=True)
+class StepBound:
+    """The largest internal step meeting the tolerance and what forces it.
+
+    ``cause`` is ``"delay"`` (the smallest delay, ``value`` in s) or ``"mode"`` (the mode of
+    modulus ``value`` rad/s); a system without modes and delays has step ``inf``, cause ``None``.
+    """
+
+    step: float
+    cause: str | None
+    value: float
+
+    def describe(self) -> str:
+        """``"the smallest delay τ = 0.2 s"`` or ``"the mode at |λ| = 1e+03 rad/s"``."""
+        if self.cause == "delay":
+            return f"the smallest delay τ = {self.value:.6g} s"
+        if self.cause == "mode":
+            return f"the mode at |λ| = {self.value:.6g} rad/s"
+        return "nothing"
+
+
+def choose_step(sys: DelayLTI, tol: float, m: int = HERMITE_ORDER) -> StepBound:
     """Largest internal step meeting ``tol`` for the delayed signals (before grid alignment).
 
     Between the discontinuities that the grid resolves, a delayed signal ``z`` is a sum of the
@@ -123,13 +146,16 @@ def choose_step(sys: DelayLTI, tol: float, m: int = HERMITE_ORDER) -> float:
     0) is interpolated exactly and sets no bound. The estimate is a heuristic; the tests check the
     resulting accuracy against closed forms and an independent reference.
     """
+    if sys.ndelays == 0:
+        return StepBound(float("inf"), None, float("nan"))
     tau_min = float(np.min(sys.tau))
+    by_delay = StepBound(tau_min, "delay", tau_min)
     if sys.nstates == 0:
-        return tau_min
+        return by_delay
     lam = np.abs(np.linalg.eigvals(sys.A))
     omega = np.unique(lam[lam > 1e-9 * max(1.0, float(np.max(lam)))])
     if omega.size == 0:
-        return tau_min
+        return by_delay
     B = np.hstack([sys.B1, sys.B2])
     jw = 1j * omega[:, None, None] * np.eye(sys.nstates) - sys.A
     g = sys.C2 @ np.linalg.solve(jw, np.broadcast_to(B, (omega.size,) + B.shape))
@@ -137,7 +163,10 @@ def choose_step(sys: DelayLTI, tol: float, m: int = HERMITE_ORDER) -> float:
     q = 2 * m + 2
     with np.errstate(divide="ignore"):
         bound = (tol * factorial(q) * 2.0**q / amplitude) ** (1.0 / q) / omega
-    return float(min(np.min(bound), tau_min))
+    k = int(np.argmin(bound))
+    if bound[k] < tau_min:
+        return StepBound(float(bound[k]), "mode", float(omega[k]))
+    return by_delay
 
 
 @dataclass(frozen=True)
@@ -165,12 +194,19 @@ class Discretisation:
     D12: np.ndarray
 
 
-def discretise(sys: DelayLTI, h: float, m: int = HERMITE_ORDER) -> Discretisation:
-    """Precompute every matrix of the stepping recursion for step ``h``."""
+def discretise(sys: DelayLTI, h: float, m: int = HERMITE_ORDER,
+               max_lag: int | None = None) -> Discretisation:
+    """Precompute every matrix of the stepping recursion for step ``h``.
+
+    A delay longer than ``max_lag`` steps (the run's length) never delivers a value during the
+    run: it is kept as ``max_lag + 1`` whole steps, so the history stays as short as the run.
+    """
     n, nu, nw = sys.nstates, sys.ninputs, sys.ndelays
     q1, m1 = 2 * m + 2, m + 1
     T = _hermite_to_monomial(m)
     ratio = sys.tau / h
+    if max_lag is not None:
+        ratio = np.minimum(ratio, float(max_lag + 1))
     lags = np.floor(ratio + 1e-9).astype(np.int64)
     delta = np.where(np.abs(ratio - np.rint(ratio)) <= 1e-9, 0.0, (ratio - lags) * h)
     lags = np.where(delta == 0.0, np.rint(ratio), lags).astype(np.int64)
@@ -206,8 +242,43 @@ def discretise(sys: DelayLTI, h: float, m: int = HERMITE_ORDER) -> Discretisatio
         Q[r, r] = D2
         for l in range(r):
             Q[r, l] = powers[r - 1 - l] @ (B * h)
-    return Discretisation(
-        h=h, m=m, lags=lags, fractional=fractional, Phi=Phi, GuL=GuL, GuR=GuR, GwB=GwB,
-        GwA=GwA, EA=EA, P=P, Q=Q, C1=np.array(sys.C1), D11=np.array(sys.D11),
-        D12=np.array(sys.D12),
-    )
+    arrays = {"lags": lags, "fractional": fractional, "Phi": Phi, "GuL": GuL, "GuR": GuR,
+              "GwB": GwB, "GwA": GwA, "EA": EA, "P": P, "Q": Q, "C1": sys.C1, "D11": sys.D11,
+              "D12": sys.D12}
+    for key, arr in arrays.items():  # contiguous, read-only: ready for the kernel and a cache
+        arrays[key] = np.array(arr, dtype=arr.dtype if key in ("lags", "fractional") else float,
+                               order="C")
+        arrays[key].setflags(write=False)
+    return Discretisation(h=h, m=m, **arrays)
+
+
+_CACHE: OrderedDict = OrderedDict()
+_CACHE_SIZE = 32
+
+
+def _system_key(sys: DelayLTI) -> bytes:
+    digest = hashlib.blake2b(digest_size=16)
+    for name in ("A", "B1", "B2", "C1", "C2", "D11", "D12", "D21", "D22", "tau"):
+        arr = np.ascontiguousarray(getattr(sys, name), dtype=float)
+        digest.update(repr(arr.shape).encode())
+        digest.update(arr.tobytes())
+    return digest.digest()
+
+
+def cached(kind: str, sys: DelayLTI, *args):
+    """``choose_step(sys, *args)`` (``kind="step"``) or ``discretise(sys, *args)``
+    (``kind="disc"``), memoised on the system's matrices (least recently used of 32).
+
+    Both results are immutable values; repeated simulations of one system (a parameter study,
+    a benchmark, a figure with several inputs) then skip the matrix exponentials.
+    """
+    key = (kind, _system_key(sys), args)
+    hit = _CACHE.get(key)
+    if hit is not None:
+        _CACHE.move_to_end(key)
+        return hit
+    value = choose_step(sys, *args) if kind == "step" else discretise(sys, *args)
+    _CACHE[key] = value
+    while len(_CACHE) > _CACHE_SIZE:
+        _CACHE.popitem(last=False)
+    return value

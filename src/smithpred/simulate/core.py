@@ -22,9 +22,10 @@ import numpy as np
 
 from .._checks import positive as _check_positive
 from ..errors import DimensionMismatchError, InvalidParameterError, UnsupportedOperationError
+from ..limits import DEFAULT_LIMITS, Limits, check_memory, check_work
 from ..lti import DelayLTI, as_delay_lti
 from . import _kernel
-from ._discretise import choose_step, discretise
+from ._discretise import HERMITE_ORDER, cached
 
 __all__ = ["TimeResponse", "simulate", "step_response", "impulse_response"]
 
@@ -100,19 +101,61 @@ def _time_grid(t: Any) -> tuple[np.ndarray, float]:
 
 
 
-def _step_for(sys: DelayLTI, dt: float, tol: float, max_step: float | None) -> tuple[float, int]:
-    """Internal step ``h = dt/nsub``; commensurate with every delay when that costs < 4x steps."""
-    h0 = dt if max_step is None else min(dt, max_step)
-    if not sys.is_rational:
-        h0 = min(h0, choose_step(sys, tol))
+@dataclass(frozen=True)
+class _Plan:
+    """The internal grid of one simulation: step ``h = dt/nsub`` and ``steps`` internal steps."""
+
+    h: float
+    nsub: int
+    steps: int
+
+
+def _step_for(sys: DelayLTI, dt: float, npts: int, tol: float, max_step: float | None,
+              limits: Limits | None = None) -> _Plan:
+    """Internal step ``h = dt/nsub``; commensurate with every delay when that costs < 4x steps.
+
+    The number of internal steps is checked against ``limits.max_simulation_steps`` before any
+    integer arithmetic on it (a horizon of 1e300 s or a delay of 1e-12 s is refused, not run).
+    """
+    lim = DEFAULT_LIMITS if limits is None else limits
+    bound = cached("step", sys, tol)
+    h0, name, value, change = dt, "t", f"output step {dt:.6g} s", "use fewer output points"
+    if max_step is not None and max_step < h0:
+        h0, name, value, change = max_step, "max_step", max_step, "raise max_step"
+    if bound.step < h0:
+        h0, name, value = bound.step, bound.cause, bound.value
+        change = ("remove or enlarge that delay" if bound.cause == "delay"
+                  else "loosen tol or model that mode more slowly (it is that fast)")
+    estimate = (npts - 1) * (dt / h0)
+    horizon = (npts - 1) * dt
+    check_work(
+        name, value, estimate, lim.max_simulation_steps, "internal steps",
+        f"the internal step must be at most {h0:.3g} s (set by "
+        f"{bound.describe() if name in ('delay', 'mode') else name}) over a horizon of "
+        f"{horizon:.6g} s; shorten the horizon, {change}, or raise "
+        "Limits.max_simulation_steps",
+    )
     nsub = max(1, ceil(dt / h0 * (1 - 1e-12)))
-    if sys.is_rational:
-        return dt / nsub, nsub
-    for cand in range(nsub, 4 * nsub + 1):
-        ratio = sys.tau * cand / dt
-        if np.all(np.abs(ratio - np.rint(ratio)) <= 1e-9 * np.maximum(ratio, 1.0)):
-            return dt / cand, cand
-    return dt / nsub, nsub
+    if not sys.is_rational:
+        for cand in range(nsub, 4 * nsub + 1):
+            ratio = sys.tau * cand / dt
+            if np.all(np.abs(ratio - np.rint(ratio)) <= 1e-9 * np.maximum(ratio, 1.0)):
+                if (npts - 1) * cand <= lim.max_simulation_steps:
+                    nsub = cand
+                break
+    return _Plan(dt / nsub, nsub, (npts - 1) * nsub)
+
+
+def _check_memory(sys: DelayLTI, npts: int, plan: _Plan, limits: Limits | None) -> None:
+    """Refuse a simulation whose arrays (internal grid, input, history, outputs) exceed the
+    memory limit, before allocating them."""
+    nu, ny, nw = sys.ninputs, sys.noutputs, sys.ndelays
+    q1 = 2 * HERMITE_ORDER + 2
+    k1 = plan.steps + 1
+    nbytes = 8.0 * (k1 * (1 + 3 * nu) + npts * (2 * ny + nu) + (k1 + 4) * nw * q1 * (nw > 0))
+    check_memory("t", f"{npts} points, {plan.steps} internal steps of {plan.h:.3g} s", nbytes,
+                 limits, "use fewer output points or a shorter horizon, or raise "
+                 "Limits.max_memory_bytes")
 
 
 def _input_on_grid(u: Any, sys: DelayLTI, t: np.ndarray, tg: np.ndarray) -> tuple:
@@ -184,19 +227,18 @@ def _engine(engine: Any):
 
 
 def _simulate(sys: DelayLTI, t: np.ndarray, dt: float, u: Any, x0: np.ndarray | None,
-              tol: float, max_step: float | None, engine: Any) -> TimeResponse:
+              tol: float, max_step: float | None, engine: Any,
+              limits: Limits | None = None) -> TimeResponse:
     run = _engine(engine)
-    h, nsub = _step_for(sys, dt, tol, max_step)
-    tg = h * np.arange(nsub * (t.size - 1) + 1)
+    plan = _step_for(sys, dt, t.size, tol, max_step, limits)
+    _check_memory(sys, t.size, plan, limits)
+    h, nsub = plan.h, plan.nsub
+    tg = h * np.arange(plan.steps + 1)
     u_out, ug = _input_on_grid(u, sys, t, tg)
-    disc = discretise(sys, h)
-    x = np.zeros(sys.nstates) if x0 is None else x0
-    c = np.ascontiguousarray
-    Y = run(
-        c(disc.Phi), c(disc.GuL), c(disc.GuR), c(disc.GwB), c(disc.GwA), c(disc.EA), c(disc.P),
-        c(disc.Q), c(disc.C1), c(disc.D11), c(disc.D12), c(disc.lags), c(disc.fractional),
-        c(ug), nsub, c(x, dtype=float),
-    )
+    disc = cached("disc", sys, h, HERMITE_ORDER, plan.steps)
+    x = np.zeros(sys.nstates) if x0 is None else np.array(x0, dtype=float)
+    Y = run(disc.Phi, disc.GuL, disc.GuR, disc.GwB, disc.GwA, disc.EA, disc.P, disc.Q, disc.C1,
+            disc.D11, disc.D12, disc.lags, disc.fractional, np.ascontiguousarray(ug), nsub, x)
     y = Y.T.copy()
     if sys.noutputs == 1:
         y = y[0]
@@ -209,7 +251,8 @@ def _simulate(sys: DelayLTI, t: np.ndarray, dt: float, u: Any, x0: np.ndarray | 
 
 
 def simulate(sys: Any, t: Any, u: Any = None, *, tol: float = DEFAULT_TOL,
-             max_step: float | None = None, engine: Engine = "auto") -> TimeResponse:
+             max_step: float | None = None, engine: Engine = "auto",
+             limits: Limits | None = None) -> TimeResponse:
     """Response of a system at rest (x = 0, zero delay history for t < 0) to the input ``u``.
 
     Parameters
@@ -231,6 +274,8 @@ def simulate(sys: Any, t: Any, u: Any = None, *, tol: float = DEFAULT_TOL,
         Upper bound of the internal step (s).
     engine : {"auto", "numba", "numpy"}
         The stepping loop: compiled with numba (when installed) or plain numpy; same results.
+    limits : smithpred.Limits, optional
+        Bounds on the number of internal steps and on memory (default ``smithpred.Limits()``).
 
     Returns
     -------
@@ -242,6 +287,10 @@ def simulate(sys: Any, t: Any, u: Any = None, *, tol: float = DEFAULT_TOL,
         For a non-uniform grid, a grid not starting at 0, or non-finite values.
     DimensionMismatchError
         If ``u`` does not have one row per input and one column per time.
+    WorkLimitError
+        Before anything is allocated, if the internal steps (horizon / internal step) or the
+        memory would exceed ``limits``; the message names what forces the step (the smallest
+        delay, the fastest mode, ``max_step`` or the output grid), the step and what to change.
 
     Examples
     --------
@@ -256,7 +305,7 @@ def simulate(sys: Any, t: Any, u: Any = None, *, tol: float = DEFAULT_TOL,
     tol = _check_positive("tol", tol)
     if max_step is not None:
         max_step = _check_positive("max_step", max_step)
-    return _simulate(sys, grid, dt, u, None, tol, max_step, engine)
+    return _simulate(sys, grid, dt, u, None, tol, max_step, engine, limits)
 
 
 def _input_index(sys: DelayLTI, input: int | str) -> int:
@@ -270,7 +319,8 @@ def _input_index(sys: DelayLTI, input: int | str) -> int:
 
 
 def step_response(sys: Any, t: Any, input: int | str = 0, *, tol: float = DEFAULT_TOL,
-                  max_step: float | None = None, engine: Engine = "auto") -> TimeResponse:
+                  max_step: float | None = None, engine: Engine = "auto",
+             limits: Limits | None = None) -> TimeResponse:
     """Response to a unit step at t = 0 of one input (by index or name), the others zero.
 
     See :func:`simulate` for the parameters and the conventions.
@@ -290,11 +340,12 @@ def step_response(sys: Any, t: Any, input: int | str = 0, *, tol: float = DEFAUL
     tol = _check_positive("tol", tol)
     if max_step is not None:
         max_step = _check_positive("max_step", max_step)
-    return _simulate(sys, grid, dt, u, None, tol, max_step, engine)
+    return _simulate(sys, grid, dt, u, None, tol, max_step, engine, limits)
 
 
 def impulse_response(sys: Any, t: Any, input: int | str = 0, *, tol: float = DEFAULT_TOL,
-                     max_step: float | None = None, engine: Engine = "auto") -> TimeResponse:
+                     max_step: float | None = None, engine: Engine = "auto",
+             limits: Limits | None = None) -> TimeResponse:
     """Response to a unit impulse at t = 0 of one input (the state jumps to ``B1[:, input]``).
 
     Raises
@@ -314,4 +365,4 @@ def impulse_response(sys: Any, t: Any, input: int | str = 0, *, tol: float = DEF
     tol = _check_positive("tol", tol)
     if max_step is not None:
         max_step = _check_positive("max_step", max_step)
-    return _simulate(sys, grid, dt, None, np.array(sys.B1[:, j]), tol, max_step, engine)
+    return _simulate(sys, grid, dt, None, np.array(sys.B1[:, j]), tol, max_step, engine, limits)
