@@ -192,6 +192,69 @@ class Discretisation:
     C1: np.ndarray
     D11: np.ndarray
     D12: np.ndarray
+    Mx: np.ndarray            # (n, L) x_{k+1} = Mx S_k, S = [x; u_k; u_{k+1}; w data; w data A]
+    N0: np.ndarray            # (m1 nw, L) left end data of step k (row r nw + i) = N0 S_k
+    N1: np.ndarray            # (m1 nw, L) right end data = N1 S_k with x_{k+1} in S's x slot
+    Nout: np.ndarray          # (ny, L) outputs at t_k = Nout S_k
+
+
+def _stepping_matrices(sys, m, fractional, Phi, GuL, GuR, GwB, GwA, EA, P, Q) -> dict:
+    """The recursion as dense products with the step vector ``S_k`` (see the kernel).
+
+    ``S_k = [x_k; u(t_k); u(t_{k+1}); B_k; A_k]``: ``B_k`` holds, per delay, the stored end data
+    of step ``k - lags_i`` (the step the delayed signal comes from) and ``A_k`` that of the step
+    before it (fractional delays only). Every quantity of step ``k`` is linear in ``S_k``: the
+    state ``x_{k+1}`` (``Mx``), the outputs (``Nout``), the delayed signals' end data
+    (``wd = W S``, a copy for whole delays and ``EA`` for fractional ones) and so the left and
+    right end data of the delay inputs ``z`` (``N0``, ``N1``), built from ``P`` and ``Q``.
+    """
+    n, nu, nw, ny = sys.nstates, sys.ninputs, sys.ndelays, sys.noutputs
+    q1, m1 = 2 * m + 2, m + 1
+    nwq = nw * q1
+    any_fractional = bool(np.any(fractional))
+    L = n + 2 * nu + (2 * nwq if any_fractional else nwq)
+    bbase, abase = n + 2 * nu, n + 2 * nu + nwq
+    Mx = np.zeros((n, L))
+    Mx[:, :n] = Phi
+    Mx[:, n:n + nu] = GuL
+    Mx[:, n + nu:bbase] = GuR
+    WL = np.zeros((m1, nw, L))  # delayed data at the left end (t_k+) of step k
+    WR = np.zeros((m1, nw, L))  # at the right end (t_{k+1}-)
+    for i in range(nw):
+        b0, a0 = bbase + i * q1, abase + i * q1
+        Mx[:, b0:b0 + q1] = GwB[i]
+        if not fractional[i]:
+            for l in range(m1):
+                WL[l, i, b0 + l] = 1.0
+                WR[l, i, b0 + m1 + l] = 1.0
+        else:
+            Mx[:, a0:a0 + q1] = GwA[i]
+            WL[:, i, a0:a0 + q1] = EA[i]
+            WR[:, i, b0:b0 + q1] = EA[i]
+    N0 = np.zeros((m1 * nw, L))
+    N1 = np.zeros((m1 * nw, L))
+    uk, uk1 = slice(n, n + nu), slice(n + nu, bbase)
+    for r in range(m1):
+        for i in range(nw):
+            ri = r * nw + i
+            N0[ri, :n] = P[r, i]
+            N1[ri, :n] = P[r, i]
+            for l in range(r + 1):
+                qu, qw = Q[r, l, i, :nu], Q[r, l, i, nu:]
+                if l == 0:
+                    N0[ri, uk] += qu
+                    N1[ri, uk1] += qu
+                elif l == 1:
+                    for N in (N0, N1):
+                        N[ri, uk1] += qu
+                        N[ri, uk] -= qu
+                N0[ri] += qw @ WL[l]
+                N1[ri] += qw @ WR[l]
+    Nout = np.zeros((ny, L))
+    Nout[:, :n] = sys.C1
+    Nout[:, uk] = sys.D11
+    Nout += sys.D12 @ WL[0]
+    return {"Mx": Mx, "N0": N0, "N1": N1, "Nout": Nout}
 
 
 def discretise(sys: DelayLTI, h: float, m: int = HERMITE_ORDER,
@@ -242,7 +305,8 @@ def discretise(sys: DelayLTI, h: float, m: int = HERMITE_ORDER,
         Q[r, r] = D2
         for l in range(r):
             Q[r, l] = powers[r - 1 - l] @ (B * h)
-    arrays = {"lags": lags, "fractional": fractional, "Phi": Phi, "GuL": GuL, "GuR": GuR,
+    arrays = _stepping_matrices(sys, m, fractional, Phi, GuL, GuR, GwB, GwA, EA, P, Q)
+    arrays |= {"lags": lags, "fractional": fractional, "Phi": Phi, "GuL": GuL, "GuR": GuR,
               "GwB": GwB, "GwA": GwA, "EA": EA, "P": P, "Q": Q, "C1": sys.C1, "D11": sys.D11,
               "D12": sys.D12}
     for key, arr in arrays.items():  # contiguous, read-only: ready for the kernel and a cache

@@ -1,8 +1,9 @@
 """The stepping loop of the exact-delay simulator (compiled by numba when present).
 
-:func:`run_python` is the plain-numpy stepping loop (array products per step). :func:`run_loops`
-is the same recursion with every product written out as loops, which numba compiles to tight code
-without temporaries; :func:`run` calls its compiled form (``numba.njit(cache=True)``, so the
+:func:`run_numpy` is the plain-numpy stepping loop (array products per step, the matrices of the
+derivation). :func:`run_loops` is the same recursion as a few dense products per step with one
+step vector, written out as loops, which numba compiles to tight code without temporaries;
+:func:`run` calls its compiled form (``numba.njit(cache=True)``, so the
 machine code is reused across processes; numba is imported on first use) when the optional
 ``fast`` extra is installed, and :func:`run_python` otherwise. Both give the same result up to
 rounding (tested). The mathematics is in :mod:`smithpred.simulate._discretise`.
@@ -15,10 +16,10 @@ from functools import lru_cache
 
 import numpy as np
 
-__all__ = ["run", "run_python", "run_loops", "HAVE_NUMBA"]
+__all__ = ["run", "run_compiled", "run_python", "run_numpy", "run_loops", "HAVE_NUMBA"]
 
 
-def run_python(Phi, GuL, GuR, GwB, GwA, EA, P, Q, C1, D11, D12, lags, fractional, ug, nsub, x0):
+def run_numpy(Phi, GuL, GuR, GwB, GwA, EA, P, Q, C1, D11, D12, lags, fractional, ug, nsub, x0):
     """March ``len(ug) - 1`` internal steps from the state ``x0``.
 
     ``ug`` (K+1, nu) holds the input at the internal grid points (linear in between; ``ug[0]`` is
@@ -96,137 +97,106 @@ def run_python(Phi, GuL, GuR, GwB, GwA, EA, P, Q, C1, D11, D12, lags, fractional
     return Y
 
 
-def run_loops(Phi, GuL, GuR, GwB, GwA, EA, P, Q, C1, D11, D12, lags, fractional, ug, nsub, x0):
-    """:func:`run_python` with every product written as a loop (for numba: no temporaries).
+def run_loops(Mx, N0, N1, Nout, lags, fractional, ug, nsub, x0):
+    """:func:`run_numpy`'s recursion as dense products with the step vector (for numba).
 
-    Same arguments, same recursion, same result up to rounding. The state update is one dense
-    product ``[Φ, Γ_uL, Γ_uR, Γ_w] [x; u_k; u_{k+1}; w-data]`` and the end data one product
-    ``[C2 (hA)^r, Q] [x; v]``; ``C2 (hA)^r x`` is formed once per grid point for both one-sided
-    limits, and the left data is copied when the inputs are continuous there.
+    Same recursion, same result up to rounding; the matrices are those of
+    ``_discretise._stepping_matrices``: per step, ``S = [x_k; u_k; u_{k+1}; B; A]`` is filled
+    from the history, then ``y_k = Nout S``, the left end data ``N0 S`` (copied from step
+    ``k - 1``'s right end data when the inputs are continuous at ``t_k``, which is most steps),
+    ``x_{k+1} = Mx S`` and the right end data ``N1 S`` with ``x_{k+1}`` in place of ``x_k``.
     """
     K = ug.shape[0] - 1
     nu = ug.shape[1]
     nw = lags.size
     n = x0.size
-    m1 = P.shape[0]
+    L = Mx.shape[1]
+    R = N0.shape[0]
+    m1 = R // nw if nw else 1
     q1 = 2 * m1
-    nv = nu + nw
-    ny = C1.shape[0]
+    nwq = nw * q1
+    ny = Nout.shape[0]
+    bbase = n + 2 * nu
+    any_fractional = L > bbase + nwq
     ns = 3
-    any_fractional = False
     for i in range(nw):
         if lags[i] + 3 > ns:
             ns = lags[i] + 3
-        any_fractional = any_fractional or fractional[i]
-    nwq = nw * q1
-    L = n + 2 * nu + (2 * nwq if any_fractional else nwq)
-    Mx = np.zeros((n, L))
-    for a in range(n):
-        for b in range(n):
-            Mx[a, b] = Phi[a, b]
-        for c in range(nu):
-            Mx[a, n + c] = GuL[a, c]
-            Mx[a, n + nu + c] = GuR[a, c]
-        for i in range(nw):
-            for p in range(q1):
-                Mx[a, n + 2 * nu + i * q1 + p] = GwB[i, a, p]
-                if any_fractional:
-                    Mx[a, n + 2 * nu + nwq + i * q1 + p] = GwA[i, a, p]
-    R = m1 * nw
-    Pm = np.zeros((R, n))
-    Qm = np.zeros((R, m1 * nv))
-    for r in range(m1):
-        for i in range(nw):
-            for b in range(n):
-                Pm[r * nw + i, b] = P[r, i, b]
-            for l in range(r + 1):
-                for c in range(nv):
-                    Qm[r * nw + i, l * nv + c] = Q[r, l, i, c]
     S = np.zeros(L)
-    hist = np.zeros((ns, nw, q1))
-    wd = np.zeros((nw, q1))     # delayed data over the current step (end values, derivatives)
-    v = np.zeros(m1 * nv)
-    px = np.zeros(R)
+    xn = np.zeros(n)
+    hist = np.zeros((ns, nwq))  # row j: for each delay i, q1 scaled end data of step j
     Y = np.zeros((K // nsub + 1, ny))
-    x = x0.copy()
+    for b in range(n):
+        S[b] = x0[b]
     for k in range(K + 1):
+        for c in range(nu):
+            S[n + c] = ug[k, c]
+            S[n + nu + c] = ug[k + 1, c] if k < K else 0.0
         for i in range(nw):
             j = k - lags[i]
-            base = n + 2 * nu + i * q1
-            for p in range(q1):
-                S[base + p] = hist[j % ns, i, p] if j >= 0 else 0.0
-                if any_fractional:
-                    S[base + nwq + p] = hist[(j - 1) % ns, i, p] if (fractional[i] and j >= 1) \
-                        else 0.0
-            if not fractional[i]:
+            b0 = bbase + i * q1
+            if j >= 0:
+                row = j % ns
                 for p in range(q1):
-                    wd[i, p] = S[base + p]
+                    S[b0 + p] = hist[row, i * q1 + p]
             else:
-                for r in range(m1):
-                    a = 0.0
-                    b = 0.0
+                for p in range(q1):
+                    S[b0 + p] = 0.0
+            if any_fractional:
+                a0 = b0 + nwq
+                if fractional[i] and j >= 1:
+                    row = (j - 1) % ns
                     for p in range(q1):
-                        a += EA[i, r, p] * S[base + nwq + p]
-                        b += EA[i, r, p] * S[base + p]
-                    wd[i, r] = a
-                    wd[i, m1 + r] = b
+                        S[a0 + p] = hist[row, i * q1 + p]
+                else:
+                    for p in range(q1):
+                        S[a0 + p] = 0.0
         if k % nsub == 0:
             for o in range(ny):
                 acc = 0.0
-                for b in range(n):
-                    acc += C1[o, b] * x[b]
-                for c in range(nu):
-                    acc += D11[o, c] * ug[k, c]
-                for i in range(nw):
-                    acc += D12[o, i] * wd[i, 0]
+                for b in range(L):
+                    acc += Nout[o, b] * S[b]
                 Y[k // nsub, o] = acc
         if k == K:
             break
-        for end in range(2):
-            if end == 1:  # propagate the state exactly over the step
-                for b in range(n):
-                    S[b] = x[b]
-                for c in range(nu):
-                    S[n + c] = ug[k, c]
-                    S[n + nu + c] = ug[k + 1, c]
-                for a in range(n):
-                    acc = 0.0
-                    for b in range(L):
-                        acc += Mx[a, b] * S[b]
-                    x[a] = acc
-            if end == 1 or k == 0:  # else C2 (hA)^r x_k is still there from step k - 1
-                for ri in range(R):
-                    acc = 0.0
-                    for b in range(n):
-                        acc += Pm[ri, b] * x[b]
-                    px[ri] = acc
-            off = end * m1
-            same = end == 0 and k > 0  # inputs continuous at t_k: left data = right data
-            for l in range(m1):
-                for c in range(nu):
-                    if l == 0:
-                        val = ug[k + end, c]
-                    elif l == 1:
-                        val = ug[k + 1, c] - ug[k, c]
-                    else:
-                        val = 0.0
-                    same = same and v[l * nv + c] == val
-                    v[l * nv + c] = val
-                for i in range(nw):
-                    same = same and v[l * nv + nu + i] == wd[i, off + l]
-                    v[l * nv + nu + i] = wd[i, off + l]
-            if same:
-                for r in range(m1):
-                    for i in range(nw):
-                        hist[k % ns, i, r] = hist[(k - 1) % ns, i, m1 + r]
-                continue
+        now = k % ns
+        # inputs continuous at t_k (slope and delayed data): left data = step k - 1's right data
+        same = k > 0
+        for c in range(nu):
+            same = same and ug[k + 1, c] - ug[k, c] == ug[k, c] - ug[k - 1, c]
+        for i in range(nw):
+            if not same:
+                break
+            if fractional[i]:
+                continue  # t_k is interior to a stored step: the data are smooth there
+            j = k - lags[i]
             for r in range(m1):
-                for i in range(nw):
-                    ri = r * nw + i
-                    acc = px[ri]
-                    for c in range((r + 1) * nv):
-                        acc += Qm[ri, c] * v[c]
-                    hist[k % ns, i, off + r] = acc
+                left = hist[j % ns, i * q1 + r] if j >= 0 else 0.0
+                right = hist[(j - 1) % ns, i * q1 + m1 + r] if j >= 1 else 0.0
+                same = same and left == right
+        if same:
+            prev = (k - 1) % ns
+            for i in range(nw):
+                for r in range(m1):
+                    hist[now, i * q1 + r] = hist[prev, i * q1 + m1 + r]
+        else:
+            for ri in range(R):
+                acc = 0.0
+                for b in range(L):
+                    acc += N0[ri, b] * S[b]
+                hist[now, (ri % nw) * q1 + ri // nw] = acc
+        for a in range(n):
+            acc = 0.0
+            for b in range(L):
+                acc += Mx[a, b] * S[b]
+            xn[a] = acc
+        for a in range(n):
+            S[a] = xn[a]
+        for ri in range(R):
+            acc = 0.0
+            for b in range(L):
+                acc += N1[ri, b] * S[b]
+            hist[now, (ri % nw) * q1 + m1 + ri // nw] = acc
     return Y
 
 
@@ -242,6 +212,18 @@ def compiled():
     return numba.njit(cache=True, fastmath=True)(run_loops)
 
 
-def run(*args):
+def run_compiled(disc, ug, nsub, x0):
+    """The compiled stepping loop for a ``Discretisation`` (numba required)."""
+    return compiled()(disc.Mx, disc.N0, disc.N1, disc.Nout, disc.lags, disc.fractional, ug,
+                      nsub, x0)
+
+
+def run_python(disc, ug, nsub, x0):
+    """The plain-numpy stepping loop (:func:`run_numpy`) for a ``Discretisation``."""
+    return run_numpy(disc.Phi, disc.GuL, disc.GuR, disc.GwB, disc.GwA, disc.EA, disc.P, disc.Q,
+                      disc.C1, disc.D11, disc.D12, disc.lags, disc.fractional, ug, nsub, x0)
+
+
+def run(disc, ug, nsub, x0):
     """The stepping loop: the numba kernel when numba is installed, else :func:`run_python`."""
-    return compiled()(*args) if HAVE_NUMBA else run_python(*args)
+    return run_compiled(disc, ug, nsub, x0) if HAVE_NUMBA else run_python(disc, ug, nsub, x0)

@@ -237,8 +237,7 @@ def _simulate(sys: DelayLTI, t: np.ndarray, dt: float, u: Any, x0: np.ndarray | 
     u_out, ug = _input_on_grid(u, sys, t, tg)
     disc = cached("disc", sys, h, HERMITE_ORDER, plan.steps)
     x = np.zeros(sys.nstates) if x0 is None else np.array(x0, dtype=float)
-    Y = run(disc.Phi, disc.GuL, disc.GuR, disc.GwB, disc.GwA, disc.EA, disc.P, disc.Q, disc.C1,
-            disc.D11, disc.D12, disc.lags, disc.fractional, np.ascontiguousarray(ug), nsub, x)
+    Y = run(disc, np.ascontiguousarray(ug), nsub, x)
     y = Y.T.copy()
     if sys.noutputs == 1:
         y = y[0]
