@@ -97,106 +97,115 @@ def run_numpy(Phi, GuL, GuR, GwB, GwA, EA, P, Q, C1, D11, D12, lags, fractional,
     return Y
 
 
-def run_loops(Mx, N0, N1, Nout, lags, fractional, ug, nsub, x0):
-    """:func:`run_numpy`'s recursion as dense products with the step vector (for numba).
+def run_loops(Mx, N0, N1, Nout, lags, fractional, aslot, ug, nsub, x0):
+    """:func:`run_numpy`'s recursion as dense products with the step vector, for many members.
 
-    Same recursion, same result up to rounding; the matrices are those of
-    ``_discretise._stepping_matrices``: per step, ``S = [x_k; u_k; u_{k+1}; B; A]`` is filled
-    from the history, then ``y_k = Nout S``, the left end data ``N0 S`` (copied from step
-    ``k - 1``'s right end data when the inputs are continuous at ``t_k``, which is most steps),
+    ``Mx``, ``N0``, ``N1``, ``Nout``, ``lags``, ``fractional`` and ``x0`` have a leading member
+    axis (the matrices of ``_discretise._stepping_matrices``); every member is driven by the same
+    input ``ug``. Per member and step, ``S = [x_k; u_k; u_{k+1}; B; A]`` is filled from the
+    history, then ``y_k = Nout S``, the left end data ``N0 S`` (copied from step ``k - 1``'s
+    right end data when the inputs are continuous at ``t_k``, which is most steps),
     ``x_{k+1} = Mx S`` and the right end data ``N1 S`` with ``x_{k+1}`` in place of ``x_k``.
+    Same recursion as :func:`run_numpy`, same result up to rounding.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(members, K // nsub + 1, ny)``.
     """
     K = ug.shape[0] - 1
     nu = ug.shape[1]
-    nw = lags.size
-    n = x0.size
-    L = Mx.shape[1]
-    R = N0.shape[0]
+    npm, n, L = Mx.shape
+    nw = lags.shape[1]
+    R = N0.shape[1]
     m1 = R // nw if nw else 1
     q1 = 2 * m1
     nwq = nw * q1
-    ny = Nout.shape[0]
+    ny = Nout.shape[1]
     bbase = n + 2 * nu
-    any_fractional = L > bbase + nwq
-    ns = 3
-    for i in range(nw):
-        if lags[i] + 3 > ns:
-            ns = lags[i] + 3
+    abase = bbase + nwq
+    Y = np.zeros((npm, K // nsub + 1, ny))
     S = np.zeros(L)
     xn = np.zeros(n)
-    hist = np.zeros((ns, nwq))  # row j: for each delay i, q1 scaled end data of step j
-    Y = np.zeros((K // nsub + 1, ny))
-    for b in range(n):
-        S[b] = x0[b]
-    for k in range(K + 1):
-        for c in range(nu):
-            S[n + c] = ug[k, c]
-            S[n + nu + c] = ug[k + 1, c] if k < K else 0.0
+    for mem in range(npm):
+        ns = 3
         for i in range(nw):
-            j = k - lags[i]
-            b0 = bbase + i * q1
-            if j >= 0:
-                row = j % ns
-                for p in range(q1):
-                    S[b0 + p] = hist[row, i * q1 + p]
-            else:
-                for p in range(q1):
-                    S[b0 + p] = 0.0
-            if any_fractional:
-                a0 = b0 + nwq
-                if fractional[i] and j >= 1:
-                    row = (j - 1) % ns
+            if lags[mem, i] + 3 > ns:
+                ns = lags[mem, i] + 3
+        hist = np.zeros((ns, nwq))  # row j: for each delay i, q1 scaled end data of step j
+        for b in range(L):
+            S[b] = 0.0
+        for b in range(n):
+            S[b] = x0[mem, b]
+        for k in range(K + 1):
+            for c in range(nu):
+                S[n + c] = ug[k, c]
+                S[n + nu + c] = ug[k + 1, c] if k < K else 0.0
+            for i in range(nw):
+                j = k - lags[mem, i]
+                b0 = bbase + i * q1
+                if j >= 0:
+                    row = j % ns
                     for p in range(q1):
-                        S[a0 + p] = hist[row, i * q1 + p]
+                        S[b0 + p] = hist[row, i * q1 + p]
                 else:
                     for p in range(q1):
-                        S[a0 + p] = 0.0
-        if k % nsub == 0:
-            for o in range(ny):
+                        S[b0 + p] = 0.0
+                if aslot[i] >= 0:
+                    a0 = abase + aslot[i] * q1
+                    if fractional[mem, i] and j >= 1:
+                        row = (j - 1) % ns
+                        for p in range(q1):
+                            S[a0 + p] = hist[row, i * q1 + p]
+                    else:
+                        for p in range(q1):
+                            S[a0 + p] = 0.0
+            if k % nsub == 0:
+                for o in range(ny):
+                    acc = 0.0
+                    for b in range(L):
+                        acc += Nout[mem, o, b] * S[b]
+                    Y[mem, k // nsub, o] = acc
+            if k == K:
+                break
+            now = k % ns
+            # inputs continuous at t_k (slope, delayed data): left data = step k - 1's right data
+            same = k > 0
+            for c in range(nu):
+                same = same and ug[k + 1, c] - ug[k, c] == ug[k, c] - ug[k - 1, c]
+            for i in range(nw):
+                if not same:
+                    break
+                if fractional[mem, i]:
+                    continue  # t_k is interior to a stored step: the data are smooth there
+                j = k - lags[mem, i]
+                for r in range(m1):
+                    left = hist[j % ns, i * q1 + r] if j >= 0 else 0.0
+                    right = hist[(j - 1) % ns, i * q1 + m1 + r] if j >= 1 else 0.0
+                    same = same and left == right
+            if same:
+                prev = (k - 1) % ns
+                for i in range(nw):
+                    for r in range(m1):
+                        hist[now, i * q1 + r] = hist[prev, i * q1 + m1 + r]
+            else:
+                for ri in range(R):
+                    acc = 0.0
+                    for b in range(L):
+                        acc += N0[mem, ri, b] * S[b]
+                    hist[now, (ri % nw) * q1 + ri // nw] = acc
+            for a in range(n):
                 acc = 0.0
                 for b in range(L):
-                    acc += Nout[o, b] * S[b]
-                Y[k // nsub, o] = acc
-        if k == K:
-            break
-        now = k % ns
-        # inputs continuous at t_k (slope and delayed data): left data = step k - 1's right data
-        same = k > 0
-        for c in range(nu):
-            same = same and ug[k + 1, c] - ug[k, c] == ug[k, c] - ug[k - 1, c]
-        for i in range(nw):
-            if not same:
-                break
-            if fractional[i]:
-                continue  # t_k is interior to a stored step: the data are smooth there
-            j = k - lags[i]
-            for r in range(m1):
-                left = hist[j % ns, i * q1 + r] if j >= 0 else 0.0
-                right = hist[(j - 1) % ns, i * q1 + m1 + r] if j >= 1 else 0.0
-                same = same and left == right
-        if same:
-            prev = (k - 1) % ns
-            for i in range(nw):
-                for r in range(m1):
-                    hist[now, i * q1 + r] = hist[prev, i * q1 + m1 + r]
-        else:
+                    acc += Mx[mem, a, b] * S[b]
+                xn[a] = acc
+            for a in range(n):
+                S[a] = xn[a]
             for ri in range(R):
                 acc = 0.0
                 for b in range(L):
-                    acc += N0[ri, b] * S[b]
-                hist[now, (ri % nw) * q1 + ri // nw] = acc
-        for a in range(n):
-            acc = 0.0
-            for b in range(L):
-                acc += Mx[a, b] * S[b]
-            xn[a] = acc
-        for a in range(n):
-            S[a] = xn[a]
-        for ri in range(R):
-            acc = 0.0
-            for b in range(L):
-                acc += N1[ri, b] * S[b]
-            hist[now, (ri % nw) * q1 + m1 + ri // nw] = acc
+                    acc += N1[mem, ri, b] * S[b]
+                hist[now, (ri % nw) * q1 + m1 + ri // nw] = acc
     return Y
 
 
@@ -213,15 +222,21 @@ def compiled():
 
 
 def run_compiled(disc, ug, nsub, x0):
-    """The compiled stepping loop for a ``Discretisation`` (numba required)."""
-    return compiled()(disc.Mx, disc.N0, disc.N1, disc.Nout, disc.lags, disc.fractional, ug,
-                      nsub, x0)
+    """The compiled stepping loop for a ``Discretisation`` of one or many members (numba
+    required); ``x0`` is ``(members, n)``; returns ``(members, K // nsub + 1, ny)``."""
+    return compiled()(disc.Mx, disc.N0, disc.N1, disc.Nout, disc.lags, disc.fractional,
+                      disc.aslot, ug, nsub, x0)
 
 
 def run_python(disc, ug, nsub, x0):
-    """The plain-numpy stepping loop (:func:`run_numpy`) for a ``Discretisation``."""
-    return run_numpy(disc.Phi, disc.GuL, disc.GuR, disc.GwB, disc.GwA, disc.EA, disc.P, disc.Q,
-                      disc.C1, disc.D11, disc.D12, disc.lags, disc.fractional, ug, nsub, x0)
+    """The plain-numpy stepping loop (:func:`run_numpy`) for a ``Discretisation``, member by
+    member; same arguments and result as :func:`run_compiled`."""
+    return np.stack([
+        run_numpy(disc.Phi[p], disc.GuL[p], disc.GuR[p], disc.GwB[p], disc.GwA[p], disc.EA[p],
+                  disc.P[p], disc.Q[p], disc.C1[p], disc.D11[p], disc.D12[p], disc.lags[p],
+                  disc.fractional[p], ug, nsub, x0[p])
+        for p in range(disc.Mx.shape[0])
+    ])
 
 
 def run(disc, ug, nsub, x0):

@@ -236,9 +236,9 @@ def _simulate(sys: DelayLTI, t: np.ndarray, dt: float, u: Any, x0: np.ndarray | 
     tg = h * np.arange(plan.steps + 1)
     u_out, ug = _input_on_grid(u, sys, t, tg)
     disc = cached("disc", sys, h, HERMITE_ORDER, plan.steps)
-    x = np.zeros(sys.nstates) if x0 is None else np.array(x0, dtype=float)
+    x = np.zeros((1, sys.nstates)) if x0 is None else np.array(x0, dtype=float)[None]
     Y = run(disc, np.ascontiguousarray(ug), nsub, x)
-    y = Y.T.copy()
+    y = Y[0].T.copy()
     if sys.noutputs == 1:
         y = y[0]
     if sys.ninputs == 1:
