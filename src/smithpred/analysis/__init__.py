@@ -18,6 +18,9 @@ from .margins import GainCrossover, Margins, PhaseCrossover, margins
 from .nyquist import NyquistData, nyquist_data
 from .roots import rightmost_roots
 from .stability import StabilityReport, is_stable, stability_report
+
+# time-domain plant families (issue 14)
+from .time_family import FamilyResponse, FamilyStepInfo, family_step_responses  # noqa: E402
 from .uncertainty import (
     MultiplicativeUncertainty,
     RobustStability,
@@ -52,4 +55,8 @@ __all__ = [
     "robust_stability",
     "stability_report",
     "vector_margin_map",
+    # time-domain plant families (issue 14)
+    "FamilyResponse",
+    "FamilyStepInfo",
+    "family_step_responses",
 ]

@@ -25,7 +25,7 @@ from ..errors import DimensionMismatchError, InvalidParameterError, UnsupportedO
 from ..limits import DEFAULT_LIMITS, Limits, check_memory, check_work
 from ..lti import DelayLTI, as_delay_lti
 from . import _kernel
-from ._discretise import HERMITE_ORDER, cached
+from ._discretise import HERMITE_ORDER, StepBound, cached
 
 __all__ = ["TimeResponse", "simulate", "step_response", "impulse_response"]
 
@@ -117,8 +117,13 @@ def _step_for(sys: DelayLTI, dt: float, npts: int, tol: float, max_step: float |
     The number of internal steps is checked against ``limits.max_simulation_steps`` before any
     integer arithmetic on it (a horizon of 1e300 s or a delay of 1e-12 s is refused, not run).
     """
+    return plan_steps(cached("step", sys, tol), sys.tau, dt, npts, max_step, limits)
+
+
+def plan_steps(bound: StepBound, tau: np.ndarray, dt: float, npts: int, max_step: float | None,
+               limits: Limits | None = None) -> _Plan:
+    """:func:`_step_for` from the step bound of the system and its delays ``tau``."""
     lim = DEFAULT_LIMITS if limits is None else limits
-    bound = cached("step", sys, tol)
     h0, name, value, change = dt, "t", f"output step {dt:.6g} s", "use fewer output points"
     if max_step is not None and max_step < h0:
         h0, name, value, change = max_step, "max_step", max_step, "raise max_step"
@@ -136,9 +141,9 @@ def _step_for(sys: DelayLTI, dt: float, npts: int, tol: float, max_step: float |
         "Limits.max_simulation_steps",
     )
     nsub = max(1, ceil(dt / h0 * (1 - 1e-12)))
-    if not sys.is_rational:
+    if tau.size:
         for cand in range(nsub, 4 * nsub + 1):
-            ratio = sys.tau * cand / dt
+            ratio = tau * cand / dt
             if np.all(np.abs(ratio - np.rint(ratio)) <= 1e-9 * np.maximum(ratio, 1.0)):
                 if (npts - 1) * cand <= lim.max_simulation_steps:
                     nsub = cand
