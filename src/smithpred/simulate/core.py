@@ -131,7 +131,9 @@ def plan_steps(bound: StepBound, tau: np.ndarray, dt: float, npts: int, max_step
         h0, name, value = bound.step, bound.cause, bound.value
         change = ("remove or enlarge that delay" if bound.cause == "delay"
                   else "loosen tol or model that mode more slowly (it is that fast)")
-    estimate = (npts - 1) * (dt / h0)
+    ratio = dt / h0
+    sub = ratio if not ratio < 2.0**52 else max(1.0, float(ceil(ratio * (1 - 1e-12))))
+    estimate = (npts - 1) * sub
     horizon = (npts - 1) * dt
     check_work(
         name, value, estimate, lim.max_simulation_steps, "internal steps",
