@@ -157,9 +157,8 @@ def _gamma(A: np.ndarray, blocks: list[tuple[np.ndarray, int]], length: float,
         nb = B.shape[1]
         starts.append(col)
         M[:n, col:col + nb] = B * length
-        for p in range(q - 1):
-            r0 = col + p * nb
-            M[r0:r0 + nb, r0 + nb:r0 + 2 * nb] = np.eye(nb)
+        chain = np.arange(col, col + (q - 1) * nb)
+        M[chain, chain + nb] = 1.0
         col += q * nb
     E = expm(M) if size else M
     out = []
@@ -369,9 +368,10 @@ def discretise(sys: DelayLTI | Members, h: float, m: int = HERMITE_ORDER,
             b = B2[:, i:i + 1]
             d = float(delta[p, i])
             a = (h - d) / h
-            GwB[p, i] = _gamma(A, [(b, q1)], h - d, h)[1][0][:, :, 0].T @ T
+            E_rest, (G_rest,) = _gamma(A, [(b, q1)], h - d, h)
+            GwB[p, i] = G_rest[:, :, 0].T @ T
             Gd = _gamma(A, [(b, q1)], d, h)[1][0][:, :, 0]  # (q1, n): powers of θ/h on [0, δ]
-            GwA[p, i] = expm(A * (h - d)) @ Gd.T @ _shift(m, a) @ T
+            GwA[p, i] = E_rest @ Gd.T @ _shift(m, a) @ T
             EA[p, i] = _derivatives_at(m, a) @ T
         hA = A * h
         B = np.hstack([B1, B2])
