@@ -8,6 +8,14 @@ from importlib.metadata import PackageNotFoundError, version
 from . import analysis, design, errors, limits
 from .analysis import *  # noqa: F403
 from .design import SmithPredictor, position_loop, reference_filter, velocity_loop
+from .identify import (
+    FrequencyResponseData,
+    Identification,
+    Multisine,
+    frequency_response_from_data,
+    identify_frequency_response,
+    multisine,
+)
 from .limits import Limits
 from .lti import (
     DelayLTI,
@@ -81,3 +89,5 @@ __all__ = [
     "vstack",
 ]
 __all__ += ["analysis", *analysis.__all__]
+__all__ += ["FrequencyResponseData", "Identification", "Multisine", "frequency_response_from_data",
+            "identify_frequency_response", "multisine"]

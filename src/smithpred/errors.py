@@ -19,6 +19,7 @@ __all__ = [
     "InvalidSystemError",
     "WorkLimitError",
     "ModellingAssumptionWarning",
+    "PoorFitWarning",
 ]
 
 
@@ -108,3 +109,7 @@ class WorkLimitError(SmithPredError, ValueError):
 
 class ModellingAssumptionWarning(UserWarning):
     """Parameters break a modelling assumption of the thesis but are still usable."""
+
+
+class PoorFitWarning(UserWarning):
+    """An identification returned a model flagged as poor (see ``Identification.notes``)."""
