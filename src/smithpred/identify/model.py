@@ -22,7 +22,8 @@ median of ``|G|`` over the low-frequency lines (below the first 25 % departure o
 median-smoothed ``|G|`` from its low-frequency level) and ``Td`` minus the slope of the
 unwrapped phase there. The resonances ``ωk`` are the ``n`` most prominent peaks of the smoothed
 ``log|G|`` over the trusted lines (signal-to-noise ratio ``w|H| ≥ 3``, or at least half the
-best), log-spaced above the low band when fewer peaks stand out. Lightly damped resonances
+best) that rise at least three noise levels (``3/(w|H|)`` in ``log|H|``) above their
+surroundings, log-spaced above the low band when fewer peaks stand out. Lightly damped resonances
 stand out; the rigid mode and the anti-resonances often do not (on the thesis arm the rigid
 peak rises 7 % above its surroundings), so they are searched on a small grid: each ``ω̃k`` the
 deepest point between the previous peak and ``ωk`` or ``0.92 ωk``, with ``ζ̃k ∈ {0.05, 0.2}``;
@@ -32,10 +33,12 @@ The fits rank the candidates by their cost and start from the best.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import ModellingAssumptionWarning
 from ..plant import FlexibleArm
 
 __all__ = ["ArmModel", "candidates"]
@@ -82,10 +85,13 @@ class ArmModel:
         return np.clip(x, lo, hi)
 
     def arm(self, x: np.ndarray) -> FlexibleArm:
+        """The arm of ``x``; two frequencies the fit made equal (flagged as poor) do not warn."""
         K, Td, f, z = self.split(x)
         modes = tuple((f[1 + 2 * k], z[1 + 2 * k], f[2 + 2 * k], z[2 + 2 * k])
                       for k in range(self.n_modes))
-        return FlexibleArm(K=K, Td=Td, omega0=f[0], zeta0=z[0], modes=modes)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", ModellingAssumptionWarning)
+            return FlexibleArm(K=K, Td=Td, omega0=f[0], zeta0=z[0], modes=modes)
 
     def x_of(self, arm: FlexibleArm) -> np.ndarray:
         freqs = [arm.omega0]
@@ -173,8 +179,10 @@ def candidates(model: ArmModel, omega: np.ndarray, H: np.ndarray,
     idx = np.flatnonzero(trusted)
     last = int(idx[-1]) if idx.size else L - 1
     n = model.n_modes
-    peaks, props = find_peaks(np.where(trusted, r, -np.inf)[: last + 1], prominence=0.05)
-    keep = np.argsort(props["prominences"])[::-1][:n]
+    peaks, props = find_peaks(r, prominence=0.05)
+    real = trusted[peaks] & (props["prominences"] >= 3.0 / np.maximum(snr[peaks], 1e-12))
+    peaks, prom = peaks[real], props["prominences"][real]
+    keep = np.argsort(prom)[::-1][:n]
     res = sorted(float(omega[p]) for p in peaks[keep])
     edge = float(omega[min(low, last)])
     while len(res) < n:
