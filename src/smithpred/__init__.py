@@ -14,6 +14,7 @@ from .identify import (
     Multisine,
     frequency_response_from_data,
     identify_frequency_response,
+    identify_time_response,
     multisine,
 )
 from .limits import Limits
@@ -90,4 +91,4 @@ __all__ = [
 ]
 __all__ += ["analysis", *analysis.__all__]
 __all__ += ["FrequencyResponseData", "Identification", "Multisine", "frequency_response_from_data",
-            "identify_frequency_response", "multisine"]
+            "identify_frequency_response", "identify_time_response", "multisine"]

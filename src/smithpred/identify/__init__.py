@@ -10,6 +10,7 @@ rational weight bounding the relative model error (:class:`Identification`).
 from .experiment import FrequencyResponseData, Multisine, frequency_response_from_data, multisine
 from .frequency import identify_frequency_response
 from .result import Identification, Interval
+from .time import identify_time_response
 
 __all__ = [
     "FrequencyResponseData",
@@ -18,5 +19,6 @@ __all__ = [
     "Multisine",
     "frequency_response_from_data",
     "identify_frequency_response",
+    "identify_time_response",
     "multisine",
 ]

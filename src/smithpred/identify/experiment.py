@@ -25,7 +25,9 @@ Nonparametric estimate
 - otherwise (``periods=None``): Welch averaging, ``G = S_uy/S_uu`` (the H1 estimate) with
   ``γ² = |S_uy|²/(S_uu S_yy)`` from :func:`scipy.signal.csd` and :func:`scipy.signal.welch`
   (Hann windows, 50 % overlap, linear detrend per segment), and the usual first-order standard
-  deviation ``|G|·√((1 − γ²)/(2 n_d γ²))`` for ``n_d`` averaged segments.
+  deviation ``|G|·√((1 − γ²)/(2 n_d γ²))`` for ``n_d`` averaged segments; only the lines where
+  the input's spectrum is within 40 dB of its peak are kept (below that, the window's leakage
+  of the strong lines, not the plant, sets the ratio).
 
 Both return a :class:`FrequencyResponseData` whose ``std`` feeds the weights of
 :func:`smithpred.identify_frequency_response` (``weights = 1/std``).
@@ -341,7 +343,7 @@ def _welch(dt: float, u: np.ndarray, y: np.ndarray, segments: int) -> FrequencyR
     f, Suu = welch(u, **kw)
     _, Syy = welch(y, **kw)
     _, Suy = csd(u, y, **kw)
-    keep = (f > 0) & (Suu > 1e-12 * Suu.max())
+    keep = (f > 0) & (Suu >= 1e-4 * Suu.max())
     G = Suy[keep] / Suu[keep]
     coh = np.abs(Suy[keep]) ** 2 / (Suu[keep] * np.where(Syy[keep] > 0, Syy[keep], np.inf))
     coh = np.clip(np.nan_to_num(coh), 0.0, 1.0)

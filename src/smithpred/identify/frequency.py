@@ -205,9 +205,11 @@ def at_bounds(model: ArmModel, x: np.ndarray) -> list[str]:
     return out
 
 
-def covariance(J: np.ndarray, r: np.ndarray) -> tuple[np.ndarray, float, float, int]:
-    """``s² (JᵀJ)⁻¹``, ``s``, the condition number of ``JᵀJ`` and the degrees of freedom."""
-    dof = max(J.shape[0] - J.shape[1], 1)
+def covariance(J: np.ndarray, r: np.ndarray,
+               nuisance: int = 0) -> tuple[np.ndarray, float, float, int]:
+    """``s² (JᵀJ)⁻¹``, ``s``, the condition number of ``JᵀJ`` and the degrees of freedom
+    (``nuisance`` more parameters eliminated from the residual)."""
+    dof = max(J.shape[0] - J.shape[1] - nuisance, 1)
     s2 = float(r @ r) / dof
     A = J.T @ J
     d = np.sqrt(np.maximum(np.diag(A), 1e-300))
@@ -223,13 +225,17 @@ def covariance(J: np.ndarray, r: np.ndarray) -> tuple[np.ndarray, float, float, 
 def finish(model: ArmModel, x: np.ndarray, converged: bool, J_phys: np.ndarray,
            J_x: np.ndarray, r: np.ndarray, residuals: np.ndarray, fit_percent: float,
            omega: np.ndarray, H: np.ndarray | None, w: np.ndarray | None, seed: int,
-           starts: int) -> Identification:
-    """Covariances, uncertainty weight and verdict of a fit (shared by the time fits)."""
-    cov, scale, cond, dof = covariance(J_phys, r)
-    cov_x, _, _, _ = covariance(J_x, r)
+           starts: int, nuisance: int = 0, line_scale: float | None = None) -> Identification:
+    """Covariances, uncertainty weight and verdict of a fit (shared by the time fits).
+
+    ``line_scale`` is the noise scale of the weights ``w`` of the lines ``H`` (default: the
+    fit's own ``s``)."""
+    cov, scale, cond, dof = covariance(J_phys, r, nuisance)
+    cov_x, _, _, _ = covariance(J_x, r, nuisance)
     arm = model.arm(x)
     std = std_of(model.names(), cov)
-    W, _, _ = uncertainty_weight(model, x, cov_x, omega, H, w, scale, seed)
+    W, _, _ = uncertainty_weight(model, x, cov_x, omega, H, w,
+                                 scale if line_scale is None else line_scale, seed)
     notes = poor_notes(arm, std, converged, at_bounds(model, x), cond, fit_percent)
     if notes:
         warnings.warn("identification flagged as poor: " + "; ".join(notes), PoorFitWarning,

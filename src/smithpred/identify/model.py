@@ -101,6 +101,25 @@ class ArmModel:
             zetas += [m.zeta_tilde, m.zeta]
         return self.from_chain(arm.K, arm.Td, np.array(freqs), np.array(zetas))
 
+    def dx_dtheta(self, x: np.ndarray) -> np.ndarray:
+        """``∂x/∂θ`` (rows: variables, columns: :meth:`names`), to map Jacobians to θ."""
+        K, _, f, _ = self.split(x)
+        n = self.n_modes
+        col = {name: j for j, name in enumerate(self.names())}
+        chain = ["omega0"] + [f"omega_tilde{k // 2 + 1}" if k % 2 == 0 else f"omega{k // 2 + 1}"
+                              for k in range(2 * n)]
+        zetas = [name.replace("omega", "zeta") for name in chain]
+        D = np.zeros((self.size, self.size))
+        D[0, col["K"]] = 1.0 / K
+        D[1, col["Td"]] = 1.0
+        D[2, col["omega0"]] = 1.0 / f[0]
+        for i in range(2 * n):
+            D[3 + i, col[chain[i + 1]]] = 1.0 / f[i + 1]
+            D[3 + i, col[chain[i]]] = -1.0 / f[i]
+        for j, name in enumerate(zetas):
+            D[3 + 2 * n + j, col[name]] = 1.0
+        return D
+
     # -------------------------------------------------------------- response
     def log_response(self, x: np.ndarray, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``log P(s)`` and its Jacobian ``∂ log P/∂x`` (shape ``(len(s), size)``)."""
