@@ -9,6 +9,15 @@ from . import analysis, design, digital, errors, limits
 from .analysis import *  # noqa: F403
 from .design import SmithPredictor, position_loop, reference_filter, velocity_loop
 from .digital import DiscreteController, SampledLoop, discretise, sampled_loop
+from .identify import (
+    FrequencyResponseData,
+    Identification,
+    Multisine,
+    frequency_response_from_data,
+    identify_frequency_response,
+    identify_time_response,
+    multisine,
+)
 from .limits import Limits
 from .lti import (
     DelayLTI,
@@ -83,3 +92,5 @@ __all__ = [
 ]
 __all__ += ["analysis", *analysis.__all__]
 __all__ += ["digital", "DiscreteController", "SampledLoop", "discretise", "sampled_loop"]
+__all__ += ["FrequencyResponseData", "Identification", "Multisine", "frequency_response_from_data",
+            "identify_frequency_response", "identify_time_response", "multisine"]
