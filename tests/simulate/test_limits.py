@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import smithpred as sp
-from smithpred.errors import WorkLimitError
+from smithpred.errors import InvalidParameterError, WorkLimitError
 
 
 def lag(tau: float, pole: float = 1.0) -> sp.DelayLTI:
@@ -25,9 +25,13 @@ def test_tiny_delay_names_the_delay_and_the_step():
 
 
 def test_huge_horizon_is_refused_not_run():
-    with pytest.raises(WorkLimitError) as info:
+    # 1e300 s is refused by the validation layer (times bounded by 1e12 s) before any work
+    with pytest.raises(InvalidParameterError, match="magnitude"):
         sp.step_response(lag(0.5), np.linspace(0.0, 1e300, 11))
-    assert info.value.estimate > 1e297  # (horizon 1e300 s) / (step <= the 0.5 s delay)
+    # a long horizon within that bound is refused by the work estimate, before allocating
+    with pytest.raises(WorkLimitError) as info:
+        sp.step_response(lag(0.5), np.linspace(0.0, 1e11, 11))
+    assert info.value.estimate > 1e10  # (horizon 1e11 s) / (step <= the 0.5 s delay)
     assert "shorten the horizon" in str(info.value)
 
 
