@@ -20,7 +20,8 @@ The discrete design
 ``C0_d = ñ(δ)/d̃(δ)``. The delay-free model loop ``C0_d/(δ + C0_d)`` gets the characteristic
 polynomial ``δ d̃ + ñ = Ã``, ``Ã(δ) = Π (δ − λ_i)`` with ``λ_i = (e^(p_i Ts) − 1)/Ts`` for the
 continuous design's closed-loop poles p_i (−a twice and the roots of D): each continuous pole maps
-to ``z = e^(p Ts)`` exactly. As in ``docs/math/internal-model-design.md``, ``Cv1_d = C0_d/(1 + C0_d M_d)`` has a pole at z0 iff
+to ``z = e^(p Ts)`` exactly. As in ``docs/math/internal-model-design.md``,
+``Cv1_d = C0_d/(1 + C0_d M_d)`` has a pole at z0 iff
 
     Ψ_d(δ) = (1 + Ts δ)^(N+1) Ã(δ) − ñ(δ) (1 + (1 − f) Ts δ)
 
