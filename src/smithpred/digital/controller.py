@@ -80,6 +80,8 @@ class DiscreteController:
         Discretisation of R̂ε^(−1) and H.
     source : SmithPredictor
         The continuous controller.
+    H : DelayLTI or None
+        The continuous reference filter given to :func:`discretise`.
     """
 
     Ts: float
@@ -94,6 +96,7 @@ class DiscreteController:
     fractional_delay_error: float
     method: str
     source: SmithPredictor
+    H: Any = None
     _state: dict = field(default_factory=dict, repr=False)
 
     def __post_init__(self) -> None:
@@ -338,4 +341,5 @@ def discretise(controller: Any, Ts: float, *, H: Any = None, method: Method = "t
         Ts=ts, K_hat=controller.K_hat, N=N, f=f, computation_delay=c, c0_sections=c0_sos,
         inverse_sections=inv_sos, reference_sections=ref_sos, c0=c0,
         fractional_delay_error=err, method=method, source=controller,
+        H=None if H is None else as_delay_lti(H),
     )
