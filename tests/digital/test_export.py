@@ -54,21 +54,25 @@ def test_1e7_closed_loop_steps_stay_bounded_without_drift(double_build):
     _, exe = double_build
     code, m = _run(exe, "closed", "10000000")
     assert code == 0 and m["steps"] == 1e7
-    # the output equals the long-double recomputation fed the same measurements
-    assert m["err_last"] <= 1e-9 * m["max_abs_u"]
-    assert m["window_sum_error"] <= 1e-10
+    # the output equals the long-double recomputation fed the same measurements, and the
+    # difference does not grow (first and last 10^6 steps)
+    assert m["err_last"] <= 1e-12 * m["max_abs_u"]
+    assert m["err_last"] <= 10 * m["err_first"] + 1e-15
+    assert m["window_sum_error"] <= 1e-12
     assert 0 < m["state_max"] < 1e4
     assert abs(m["y_mean_last"] - 1.0) < 1e-4  # regulated to r = 1 despite the 0.3 load bias
 
 
 def test_float_code_in_closed_loop(dc_1ms, tmp_path):
-    ex = dc_1ms.export_c(tmp_path, name="ctl_f", precision="float")
+    ex = dc_1ms.export_c(tmp_path, name="ctl_f", precision="float", n_vectors=30_000)
     assert "typedef float ctl_f_real;" in ex.header.read_text()
     exe = _build(ex, tmp_path)
-    code, m = _run(exe, "loop", str(ex.vectors))
-    assert code == 0 and m["max_abs_error"] <= 1e-4 * m["max_abs_u"]
-    code, m = _run(exe, "closed", "1000000")
-    assert code == 0 and 0 < m["state_max"] < 1e4 and abs(m["y_mean_last"] - 1.0) < 1e-3
+    for mode in ("vectors", "loop"):
+        code, m = _run(exe, mode, str(ex.vectors))
+        assert code == 0 and m["max_abs_error"] <= 5e-5 * m["max_abs_u"]
+    code, m = _run(exe, "closed", "2000000")
+    assert code == 0 and 0 < m["state_max"] < 1e4 and abs(m["y_mean_last"] - 1.0) < 1e-4
+    assert m["err_last"] <= 1e-4 * m["max_abs_u"]  # bounded: the compensated float code
 
 
 def test_fractional_window_with_computation_delay_is_bit_identical(thesis, tmp_path):

@@ -39,11 +39,11 @@ from .plant_sampling import sample_plant
 __all__ = ["CExport", "TOLERANCES", "export_c"]
 
 #: Relative tolerances (of max|u|) of the test program's ``vectors`` (replay) and ``loop``
-#: (closed-loop) modes. Double code is bit-identical to the Python reference in replay. Float
-#: code: rounding its coefficients moves the internal-model poles off z = 1 by ~1e-7, which an
-#: open-loop replay integrates (5e-4 after 10^5 steps on the thesis loop), and float inputs
-#: alone differ from double ones by ~5e-5 of max|u| in closed loop (the loop's gain from y).
-TOLERANCES = {"double": (1e-12, 1e-12), "float": (1e-2, 1e-4)}
+#: (closed-loop) modes. Double code is bit-identical to the Python reference in replay (rounding
+#: differences of the plant's matrix products only, in closed loop). Float code differs from the
+#: double reference by its own rounding: 2.7e-5 of max|u| on the thesis loop over 10^5 steps,
+#: bounded (compensated states and window sum: no drift over 10^7 steps).
+TOLERANCES = {"double": (1e-12, 1e-12), "float": (1e-4, 1e-4)}
 
 _TYPES = {"double": ("double", ""), "float": ("float", "f"), "long double": ("long double", "L")}
 
@@ -76,12 +76,14 @@ def _header(c: DiscreteController, name: str, ctype: str) -> str:
     n_h, n_c, n_r = len(c.reference_sections), len(c.c0_sections), len(c.inverse_sections)
     fields = []
     if n_h:
-        fields.append(f"    {name}_real h[{n_h}][2];        /* reference filter H sections */")
-    fields.append(f"    {name}_real c0[{n_c}][2];       /* C0 sections */")
-    fields.append(f"    {name}_real inv[{n_r}][2];      /* inverse-model sections */")
+        fields.append(f"    {name}_real h[{n_h}][4];    /* H sections: s1, s2, compensations */")
+    fields.append(f"    {name}_real c0[{n_c}][4];   /* C0 sections */")
+    fields.append(f"    {name}_real inv[{n_r}][4];  /* inverse-model sections */")
     fields.append(f"    {name}_real window[{c.N + 1}];  /* v[k-1..k-N-1] (ring) */")
     fields.append(f"    {name}_real sum;            /* sum of the N newest window values */")
+    fields.append(f"    {name}_real csum;           /* its compensation */")
     fields.append(f"    {name}_real fresh;          /* exact restart accumulator */")
+    fields.append(f"    {name}_real cfresh;         /* its compensation */")
     fields.append("    int pos;                     /* ring index of v[k-N-1] */")
     fields.append("    int count;                   /* steps since the last restart */")
     if c.computation_delay:
@@ -116,19 +118,15 @@ def _source(c: DiscreteController, name: str, precision: str) -> str:
                                                                    precision, T)
     if n_h:
         arrays += _array("HREF", c.reference_sections, precision, T)
-    zero = "0" + ("" if precision == "float" else ".0") + _TYPES[precision][1]
     zero = "0.0f" if precision == "float" else "0.0" + _TYPES[precision][1]
     resets = []
-    if n_h:
-        resets.append(f"    for (i = 0; i < {n_h}; ++i) {{ s->h[i][0] = {zero}; "
-                      f"s->h[i][1] = {zero}; }}")
-    resets.append(f"    for (i = 0; i < {n_c}; ++i) {{ s->c0[i][0] = {zero}; "
-                  f"s->c0[i][1] = {zero}; }}")
-    resets.append(f"    for (i = 0; i < {n_r}; ++i) {{ s->inv[i][0] = {zero}; "
-                  f"s->inv[i][1] = {zero}; }}")
+    for arr, n in (("h", n_h), ("c0", n_c), ("inv", n_r)):
+        if n:
+            resets.append(f"    for (i = 0; i < {n}; ++i) for (j = 0; j < 4; ++j) "
+                          f"s->{arr}[i][j] = {zero};")
     resets.append(f"    for (i = 0; i < {c.N + 1}; ++i) s->window[i] = {zero};")
-    resets.append(f"    s->sum = {zero};\n    s->fresh = {zero};\n    s->pos = 0;\n"
-                  "    s->count = 0;")
+    resets.append(f"    s->sum = {zero};\n    s->csum = {zero};\n    s->fresh = {zero};\n"
+                  f"    s->cfresh = {zero};\n    s->pos = 0;\n    s->count = 0;")
     if c.computation_delay:
         resets.append(f"    for (i = 0; i < {c.computation_delay}; ++i) s->line[i] = {zero};"
                       "\n    s->lpos = 0;")
@@ -147,16 +145,21 @@ static const {T} TS = {_lit(c.Ts, precision)};
 static const {T} KINV = {_lit(1.0 / c.K_hat, precision)};
 static const {T} FTAP = {_lit(c.f, precision)};
 {arrays}
-static {T} sections({T} st[][2], const {T} co[][5], int n, {T} x)
+/* One step of a chain of sections; the state additions are compensated (Kahan). */
+static {T} sections({T} st[][4], const {T} co[][5], int n, {T} x)
 {{
     int i;
     for (i = 0; i < n; ++i) {{
         const {T} *c = co[i];
         {T} y = c[0] * x + st[i][0];
-        {T} n1 = st[i][0] + TS * (c[1] * x - c[3] * y + st[i][1]);
-        {T} n2 = st[i][1] + TS * (c[2] * x - c[4] * y);
-        st[i][0] = n1;
-        st[i][1] = n2;
+        {T} i1 = TS * (c[1] * x - c[3] * y + st[i][1]) - st[i][2];
+        {T} t1 = st[i][0] + i1;
+        {T} i2 = TS * (c[2] * x - c[4] * y) - st[i][3];
+        {T} t2 = st[i][1] + i2;
+        st[i][2] = (t1 - st[i][0]) - i1;
+        st[i][3] = (t2 - st[i][1]) - i2;
+        st[i][0] = t1;
+        st[i][1] = t2;
         x = y;
     }}
     return x;
@@ -164,7 +167,7 @@ static {T} sections({T} st[][2], const {T} co[][5], int n, {T} x)
 
 void {name}_reset({name}_state *s)
 {{
-    int i;
+    int i, j;
 {chr(10).join(resets)}
 }}
 
@@ -185,14 +188,24 @@ void {name}_init({name}_state *s)
     {T} old = s->window[nxt];
     s->window[pos] = v;
     s->pos = nxt;
-    s->fresh = s->fresh + v;
+    {{
+        {T} inc = v - s->cfresh;
+        {T} t = s->fresh + inc;
+        s->cfresh = (t - s->fresh) - inc;
+        s->fresh = t;
+    }}
     s->count += 1;
     if (s->count == {c.N}) {{
         s->sum = s->fresh;
+        s->csum = s->cfresh;
         s->fresh = {zero};
+        s->cfresh = {zero};
         s->count = 0;
     }} else {{
-        s->sum = s->sum + v - old;
+        {T} inc = (v - old) - s->csum;
+        {T} t = s->sum + inc;
+        s->csum = (t - s->sum) - inc;
+        s->sum = t;
     }}
 {tail}
 }}

@@ -5,7 +5,9 @@ Definitions
 A section is ``H_i(δ) = (b0 δ² + b1 δ + b2)/(δ² + a1 δ + a2)`` with ``δ = (z − 1)/Ts``, stored as
 ``[b0, b1, b2, a1, a2]`` and realised as the δ-analogue of the transposed direct form II::
 
-    y = b0 x + s1,   s1 ← s1 + Ts (b1 x − a1 y + s2),   s2 ← s2 + Ts (b2 x − a2 y).
+    y = b0 x + s1,   s1 ← s1 + Ts (b1 x − a1 y + s2),   s2 ← s2 + Ts (b2 x − a2 y),
+
+the two additions compensated (Kahan; :func:`run_sections`).
 
 A first-order section has ``b0 = a2 = 0`` or ``b2 = a2 = 0`` (its second state stays exactly 0).
 A chain of sections is their product; the gain sits in the first section. Coefficients in δ are of
@@ -168,13 +170,22 @@ def sections_state_space(sos: np.ndarray, Ts: float):
 
 
 def run_sections(sos: list, state: list, x: float, Ts: float) -> float:
-    """One step of the chain (plain Python floats; the order of operations of the C code)."""
+    """One step of the chain (plain Python floats; the order of operations of the C code).
+
+    Each state update ``s ← s + Ts·(...)`` is compensated (Kahan): ``state[i][2:4]`` carry the
+    rounding error of the last additions into the next, so the states integrate their increments
+    without a systematic rounding drift (the internal-model modes are marginal open-loop).
+    """
     for i, (b0, b1, b2, a1, a2) in enumerate(sos):
         s = state[i]
         y = b0 * x + s[0]
-        n1 = s[0] + Ts * (b1 * x - a1 * y + s[1])
-        n2 = s[1] + Ts * (b2 * x - a2 * y)
-        s[0] = n1
-        s[1] = n2
+        i1 = Ts * (b1 * x - a1 * y + s[1]) - s[2]
+        t1 = s[0] + i1
+        i2 = Ts * (b2 * x - a2 * y) - s[3]
+        t2 = s[1] + i2
+        s[2] = (t1 - s[0]) - i1
+        s[3] = (t2 - s[1]) - i2
+        s[0] = t1
+        s[1] = t2
         x = y
     return x
