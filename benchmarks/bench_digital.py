@@ -109,7 +109,8 @@ def main() -> str:
         "",
         "Window sum after 2·10^6 samples of a biased noisy input, relative error: naive form "
         f"(integrator minus delayed integrator) {drift['double'][0]:.1e} in double, "
-        f"{drift['float'][0]:.1e} in float; running sum restarted exactly every N steps "
+        f"{drift['float'][0]:.1e} in float; running sum restarted exactly every N steps (even "
+        "without the compensation the controller adds) "
         f"{drift['double'][1]:.1e} in double, {drift['float'][1]:.1e} in float.",
         "",
         f"Float32 coefficients, worst relative pole error of R̂ε^(-1)·C0: one direct-form "

@@ -20,8 +20,8 @@ window ``T_w = T̂d + c·Ts = (N + f)·Ts`` (c the computation delay in samples;
   (u the unit round-off), for ever — no drift; compensation makes it ``O(u·N·max|v|)``.
 * The section states are updated with compensated (Kahan) additions, so the marginal
   internal-model modes integrate their increments without a rounding drift: over 10^7 closed-loop
-  steps the double code stays within ~1e-11 of a long-double recomputation fed the same
-  measurements, and the float code within ~1e-4 of max|u| without growing.
+  steps the double code stays within ~3e-14 of a long-double recomputation fed the same
+  measurements, and the float code within ~3e-5 of max|u| without growing.
 * C0_d is re-solved in discrete time (:mod:`.design`): the closed-loop poles of the continuous
   design map to ``e^(p Ts)`` and Cv's internal-model poles sit exactly (to rounding) at z = 1 with
   their multiplicity and at ``e^(±jω_d Ts)``.
