@@ -5,6 +5,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import smithpred as sp
 from smithpred.digital.sampled import _controller_matrices
@@ -129,3 +131,13 @@ def test_controllers_without_a_delay_model_are_refused(thesis):
                 pade_implementation(thesis["cv"])):
         with pytest.raises(InvalidSystemError, match="controller"):
             sp.discretise(bad, 0.001)
+
+
+@settings(max_examples=15)
+@given(Ts=st.floats(min_value=5e-4, max_value=0.05), c=st.integers(min_value=0, max_value=3))
+def test_conditions_hold_for_any_sample_time_and_computation_delay(thesis, Ts, c):
+    dc = sp.discretise(thesis["cv"], Ts, computation_delay=c)
+    assert 0 <= dc.f < 1 and abs((dc.N + dc.f) * Ts - (0.2 + c * Ts)) < 1e-12
+    assert np.max(dc.condition_residuals()) < 1e-11
+    # the window's response at z = 1 is its length T_w (a moving integral of a constant)
+    assert abs(dc.window_response(np.array([1.0 + 0j]))[0] - (dc.N + dc.f) * Ts) < 1e-12

@@ -82,9 +82,12 @@ def test_fractional_window_with_computation_delay_is_bit_identical(thesis, tmp_p
     assert code == 0 and m["max_abs_error"] <= 1e-12 * m["max_abs_u"]
 
 
-def test_bad_export_options(dc_1ms, tmp_path):
+def test_bad_export_options(dc_1ms, thesis, tmp_path):
     with pytest.raises(InvalidParameterError, match="precision"):
         dc_1ms.export_c(tmp_path, precision="half")
     with pytest.raises(InvalidParameterError, match="name"):
         dc_1ms.export_c(tmp_path, name="my-controller")
+    unstable = sp.discretise(thesis["cv"], 0.001, method="zoh")  # see test_sampled
+    with pytest.raises(InvalidParameterError, match="Ts.*unstable"):
+        unstable.export_c(tmp_path / "c", plant=thesis["arm"])
     assert not any(tmp_path.iterdir())

@@ -99,7 +99,7 @@ def run(args: argparse.Namespace) -> int:
               f"({v.fastest_inverse_mode:.4g} rad/s): it aliases; use a smaller Ts",
               file=sys.stderr)
     out = prepare_out(args.out)
-    export = export_c(dc, out, precision=args.precision)
+    export = export_c(dc, out, precision=args.precision, plant=setup.true_plant)
     s = summary(v, dc, export, args.precision)
     (out / "verification.json").write_text(json.dumps(s, indent=2) + "\n", encoding="utf-8")
     if args.json:

@@ -31,10 +31,10 @@ from typing import Any
 import numpy as np
 
 from ..errors import InvalidParameterError
-from ..lti import series, tf
-from ..plant import FlexibleArm
+from ..lti import delay, series, tf
 from .controller import DiscreteController, _new_state, _step
 from .plant_sampling import sample_plant
+from .sampled import sampled_loop
 
 __all__ = ["CExport", "TOLERANCES", "export_c"]
 
@@ -67,7 +67,8 @@ def _lit(x: float, precision: str) -> str:
 
 
 def _array(name: str, rows: np.ndarray, precision: str, ctype: str) -> str:
-    body = ",\n".join("    {" + ", ".join(_lit(v, precision) for v in row) + "}" for row in rows)
+    body = ",\n".join("    /* " + ", ".join(f"{v:.9g}" for v in row) + " */\n    {"
+                      + ", ".join(_lit(v, precision) for v in row) + "}" for row in rows)
     return f"static const {ctype} {name}[{len(rows)}][5] = {{\n{body}\n}};\n"
 
 
@@ -421,16 +422,11 @@ def _vectors(c: DiscreteController, plant: Any, n: int, single: bool) -> np.ndar
 
 
 def _nominal_plant(c: DiscreteController) -> Any:
+    """K̂/s · R̂0 · e^(−T̂d s): the model the controller was designed for."""
     src = c.source
     if src.modes_hat is not None:
         return src.modes_hat.with_parameters(K=src.K_hat, Td=src.Td_hat)
-    return series(tf([src.K_hat], [1.0, 0.0]), _delay(src.Td_hat))
-
-
-def _delay(t: float):
-    from ..lti import delay
-
-    return delay(t)
+    return series(tf([src.K_hat], [1.0, 0.0]), delay(src.Td_hat))
 
 
 def export_c(controller: DiscreteController, out_dir: Any, *, name: str = "smithpred_controller",
@@ -453,6 +449,12 @@ def export_c(controller: DiscreteController, out_dir: Any, *, name: str = "smith
     Returns
     -------
     CExport
+
+    Raises
+    ------
+    InvalidParameterError
+        For a bad precision, name or n_vectors, or when the sampled loop with ``plant`` is
+        unstable (naming Ts); nothing is written then.
     """
     if precision not in ("double", "float"):
         raise InvalidParameterError("precision", precision, "'double' or 'float'")
@@ -461,8 +463,11 @@ def export_c(controller: DiscreteController, out_dir: Any, *, name: str = "smith
     if isinstance(n_vectors, bool) or not isinstance(n_vectors, int) or n_vectors < 1:
         raise InvalidParameterError("n_vectors", n_vectors, "an integer >= 1")
     plant = _nominal_plant(controller) if plant is None else plant
-    if isinstance(plant, FlexibleArm) or plant is not None:
-        sample_plant(plant, controller.Ts)  # validates before anything is written
+    loop = sampled_loop(plant, controller)  # validates the plant before anything is written
+    if not loop.is_stable:
+        raise InvalidParameterError(
+            "Ts", controller.Ts, f"must give a stable sampled loop with the test plant: it is "
+            f"unstable (spectral radius {loop.spectral_radius:.6g} >= 1); use a smaller Ts")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     tol = TOLERANCES[precision]

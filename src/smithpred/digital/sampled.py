@@ -16,9 +16,11 @@ is continuous with its exact delay, ``y = P (u + d)`` with the load d at the pla
   finite-dimensional (plant state plus the last ``Np + 1`` inputs), and so is the controller
   (sections, window, delay line), so the sampled closed loop is ``X[k+1] = F X[k]`` and it is
   stable iff the spectral radius of F is below 1 (sampled-data stability also holds between
-  samples since the plant is finite-dimensional over one period). Eigenvalues of the shift chains
-  that the Smith predictor leaves at z = 0 are defective; their computed spread
-  ``(‖F‖ u)^(1/m)`` stays well below 1, so the verdict is decided by the other roots.
+  samples since the plant is finite-dimensional over one period). Eigenvalues that the Smith
+  predictor's shift chains leave at z = 0 are defective (multiplicity m up to the window
+  length); they are computed on a ring of radius about ``(‖F‖ u)^(1/m)``, below 1 whenever
+  ``‖F‖ u < 1``, so they cannot make a stable loop look unstable, but for long windows the ring
+  can exceed the true spectral radius (``spectral_radius`` then over-reports, safely).
 * **Margins** (:meth:`SampledLoop.margins`): of the discrete loop gain at the plant input
   ``L(e^(jωTs)) = P_d(e^(jωTs)) · C_fb(e^(jωTs))`` for ``0 < ω < π/Ts`` (P_d the sampled
   plant, C_fb = −∂u/∂y), with the definitions and the root refinement of
