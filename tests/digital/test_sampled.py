@@ -92,3 +92,19 @@ def test_work_is_bounded(thesis, dc_1ms):
     with pytest.raises(sp.errors.WorkLimitError):
         sp.sampled_loop(thesis["arm"], dc_1ms, limits=sp.Limits(max_simulation_steps=10)
                         ).simulate(np.linspace(0, 1, 11))
+
+
+def test_nominal_sampled_loop_is_the_delay_free_discrete_design_times_z_minus_n():
+    # rigid plant = model: y/r at the samples is z^(−N)·ñ(δ)/Ã(δ) exactly (the predictor removes
+    # the delay from the loop), with Ã = δ d̃ + ñ, the re-solved discrete design
+    d = sp.design.constant_sinusoid_rejection(a=1, e=2, f=3, omega_d=1.5, Td_hat=0.2)
+    dc = sp.discretise(sp.SmithPredictor(d, 20.0), 0.01)
+    loop = sp.sampled_loop(sp.tf([20.0], [1.0, 0.0]) * sp.delay(0.2), dc)
+    w = np.array([0.05, 0.7, 3.0, 40.0, 250.0])
+    z = np.exp(1j * w * dc.Ts)
+    L = loop.loop_gain_response(w)
+    delta = (z - 1) / dc.Ts
+    num, den = dc.c0.numerator, dc.c0.denominator
+    char = np.polyadd(np.polymul([1.0, 0.0], den), num)
+    want = z ** (-dc.N) * np.polyval(num, delta) / np.polyval(char, delta)
+    assert np.max(np.abs(L / (1 + L) - want)) < 1e-10
