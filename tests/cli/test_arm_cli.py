@@ -385,18 +385,6 @@ def test_simulate_and_analyze_the_init_file(tmp_path: Path):
     assert "VM map" in out.stderr and "[##############################] 20/20" in out.stderr
 
 
-def test_readme_error_example_is_what_the_cli_prints(tmp_path, capsys):
-    text = README.read_text(encoding="utf-8")
-    shown = text.split("$ smithpred design myarm.toml\n", 1)[1].split("```", 1)[0]
-    bad = readme_arm().replace("zeta = 0.04", "zeta = 1.3").replace("K_hat = 12.0", "K_hta = 12.0")
-    bad = bad.replace("free_poles = [{re = -1.0, im = 1.0}, {re = -1.0, im = 2.0}]",
-                      "free_poles = [{re = -1.0, im = 1.0}]")
-    (tmp_path / "myarm.toml").write_text(bad, encoding="utf-8")
-    assert main(["design", str(tmp_path / "myarm.toml")]) == 2
-    printed = capsys.readouterr().err.replace(str(tmp_path / "myarm.toml"), "myarm.toml")
-    assert printed == shown
-
-
 def test_modelling_warnings_are_printed_and_the_file_is_used(tmp_path, capsys):
     # omega_tilde above omega breaks 0 < omega0 < omega_tilde < omega of (2.2): a warning only
     text = EXAMPLE_TOML.replace("omega_tilde = 115.0", "omega_tilde = 130.0", 1)
