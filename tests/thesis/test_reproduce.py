@@ -6,9 +6,11 @@ worker processes, once without, and the two ``results.json`` must be byte-identi
 """
 
 import json
+import struct
 
 import numpy as np
 import pytest
+from matplotlib.text import Text
 
 from smithpred.thesis import reproduce
 from smithpred.thesis.registry import entries
@@ -51,6 +53,23 @@ def test_every_figure_table_and_page_is_written(run):
     assert "Comparison with the thesis" in (out / "report.md").read_text()
     # one progress line per registry entry, with its elapsed time, then the writing
     assert len(lines) == len(entries()) + 1 and all(" s  (total" in line for line in lines)
+
+
+def test_figures_read_at_the_page_width(run):
+    """index.html shows each PNG at its own size (96 CSS px per inch) in a 1100 px column:
+    every figure fits the column, no text is below 9 pt, and the PNG has 200 px per inch."""
+    summary, out, _, _ = run
+    figures = [it for it in summary.items if it.figure is not None]
+    html = (out / "index.html").read_text()
+    for it in figures:
+        width, height = it.figure.get_size_inches()
+        assert width * 96 <= 1100, it.id
+        sizes = [t.get_fontsize() for t in it.figure.findobj(Text) if t.get_text().strip()]
+        assert min(sizes) >= 9, (it.id, min(sizes))
+        png = (out / "figures" / f"{it.id}.png").read_bytes()
+        pixels = struct.unpack(">II", png[16:24])  # IHDR: width, height
+        assert pixels == (round(width * 200), round(height * 200)), it.id
+        assert f'width="{round(width * 96)}" src="data:image/png' in html, it.id
 
 
 def test_output_is_deterministic(run):
