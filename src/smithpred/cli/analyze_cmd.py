@@ -97,7 +97,13 @@ def disturbance_grid(omega: np.ndarray, rejected: tuple[float, ...]) -> np.ndarr
 
 
 def nyquist_marker_frequencies(omega: np.ndarray) -> np.ndarray:
-    """Frequencies marked on the Nyquist plot: 1, 2 and 5 times each decade in the range."""
+    """Frequencies marked on the Nyquist plot: 1, 2 and 5 times each decade in the range.
+
+    Examples
+    --------
+    >>> nyquist_marker_frequencies(np.array([0.3, 30.0])).tolist()
+    [0.5, 1.0, 2.0, 5.0, 10.0, 20.0]
+    """
     lo, hi = float(np.min(omega)), float(np.max(omega))
     decades = range(int(np.floor(np.log10(lo))), int(np.ceil(np.log10(hi))) + 1)
     w = np.array([m * 10.0**e for e in decades for m in (1.0, 2.0, 5.0)])
