@@ -212,13 +212,17 @@ def _disturbance_figure(plt: Any, path: Path, dist: dict[str, Any], title: str) 
         depth = float(magnitude[np.searchsorted(dist["omega"], w)])
         ax.axvline(w, color="tab:red", lw=0.8, ls="--",
                    label="rejected frequencies (poles of Cv)" if k == 0 else None)
-        ax.annotate(f"ω = {w:g}: {depth:.1e}", (w, depth), xytext=(5, 0),
-                    textcoords="offset points", fontsize=9, color="tab:red", va="bottom")
+        # an exact zero has no place on a log axis: its label goes to the bottom of the axes
+        where, coords = (((w, depth), "data") if depth > 0
+                         else ((w, 0.02), ("data", "axes fraction")))
+        ax.annotate(f"ω = {w:g}: {depth:.1e}", where, xycoords=coords, xytext=(5, 0),
+                    textcoords="offset points", fontsize=9, color="tab:red", va="bottom",
+                    bbox={"facecolor": "white", "edgecolor": "none", "alpha": 0.85, "pad": 1})
     ax.set_xlabel("ω [rad/s]")
     ax.set_ylabel("|T_yd(jω)| [(rad/s)/(N·m)]")
     ax.set_title(f"{title}: load disturbance to velocity (true plant)", fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(loc="lower right", fontsize=9)
+    ax.legend(loc="best", fontsize=9)
     fig.savefig(path, dpi=FIGURE_DPI)
     plt.close(fig)
 
