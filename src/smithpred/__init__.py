@@ -3,7 +3,7 @@
 The method of Taşdelen (Bilkent, 2013), with exact time delays: see README.md.
 """
 
-from importlib.metadata import PackageNotFoundError, version
+import importlib.metadata as _metadata
 
 from . import analysis, design, errors, limits
 from .analysis import *  # noqa: F403
@@ -40,8 +40,8 @@ from .simulate import (
 )
 
 try:
-    __version__ = version("smithpred")
-except PackageNotFoundError:  # pragma: no cover - running from a source tree
+    __version__ = _metadata.version("smithpred")
+except _metadata.PackageNotFoundError:  # pragma: no cover - running from a source tree
     __version__ = "0.0.0"
 
 __all__ = [

@@ -58,22 +58,33 @@ def gain(k: Any, input_names: Any = None, output_names: Any = None) -> DelayLTI:
 
 
 def ss(
-    A: Any, B: Any, C: Any, D: Any, input_names: Any = None, output_names: Any = None
+    A: Any, B: Any = None, C: Any = None, D: Any = None, input_names: Any = None,
+    output_names: Any = None,
 ) -> DelayLTI:
-    """Rational state-space system ``x' = A x + B u, y = C x + D u``.
+    """Rational state-space system ``x' = A x + B u, y = C x + D u``; ``ss(sys)`` converts.
 
     Parameters
     ----------
     A, B, C, D : array_like
-        Real matrices (scalars are accepted for SISO first-order systems).
+        Real matrices (scalars are accepted for SISO first-order systems). With ``A`` alone,
+        ``A`` is a system: a python-control ``StateSpace``/``TransferFunction`` or a DelayLTI.
     input_names, output_names : sequence of str, optional
 
     Examples
     --------
-    >>> import smithpred as sp
+    >>> import control, smithpred as sp
     >>> sp.ss(-1.0, 1.0, 1.0, 0.0).evaluate(0.0)
     (1+0j)
+    >>> sp.ss(control.ss(-2.0, 1.0, 1.0, 0.0)).evaluate(0.0)
+    (0.5+0j)
     """
+    if B is None and C is None and D is None:
+        return _converted(A, input_names, output_names, missing="B")
+    if B is None or C is None or D is None:
+        missing = [n for n, v in (("B", B), ("C", C), ("D", D)) if v is None]
+        raise InvalidParameterError(
+            missing[0], None, "give all of A, B, C, D, or a system alone as ss(sys)"
+        )
     a = np.atleast_2d(_finite("A", A))
     if a.size == 0:
         a = np.zeros((0, 0))
@@ -135,11 +146,15 @@ def _balanced(a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray) -> Del
     return _rational(a / t[:, None] * t[None, :], b / t[:, None], c * t[None, :], d)
 
 
-def tf(num: Any, den: Any, input_names: Any = None, output_names: Any = None) -> DelayLTI:
+def tf(num: Any, den: Any = None, input_names: Any = None, output_names: Any = None) -> Any:
     """Rational transfer function from polynomial coefficients (descending powers).
 
     ``num`` and ``den`` are 1-D for SISO systems, or nested lists ``num[i][j]``, ``den[i][j]`` for
     an ``ny × nu`` transfer matrix. Realised in state space (no polynomial products).
+    ``tf(sys)`` converts a python-control ``TransferFunction``/``StateSpace`` (or a DelayLTI).
+    ``tf('s')`` is the Laplace variable for rational expressions: it is python-control's
+    ``TransferFunction`` ``s`` (a DelayLTI must be proper), and an expression in it becomes a
+    DelayLTI when combined with one (``20 / s * sp.delay(0.2)``) or through ``tf(expr)``.
 
     Examples
     --------
@@ -147,7 +162,21 @@ def tf(num: Any, den: Any, input_names: Any = None, output_names: Any = None) ->
     >>> C0 = sp.tf([2.2, 1], [1, -0.2])
     >>> round(C0.evaluate(0.0).real, 12)
     -5.0
+    >>> s = sp.tf('s')
+    >>> G = 20 / s * sp.delay(0.2)
+    >>> G.delays, abs(G.evaluate(20j))
+    ((0.2,), 1.0)
+    >>> sp.tf((s + 1) / (s**2 + 3 * s + 2)).poles().real.round(12).tolist()
+    [-2.0, -1.0]
     """
+    if isinstance(num, str):
+        if num != "s" or den is not None:
+            raise InvalidParameterError("num", num, "the only variable name is 's' (tf('s'))")
+        import control
+
+        return control.tf("s")
+    if den is None:
+        return _converted(num, input_names, output_names)
     if _is_nested(num) or _is_nested(den):
         if not (_is_nested(num) and _is_nested(den)):
             raise DimensionMismatchError("num and den must both be nested for a transfer matrix")
@@ -161,6 +190,15 @@ def tf(num: Any, den: Any, input_names: Any = None, output_names: Any = None) ->
     else:
         sys = _siso_tf(_finite("num", num), _finite("den", den))
     return sys.with_names(input_names, output_names) if (input_names or output_names) else sys
+
+
+def _converted(sys: Any, input_names: Any, output_names: Any, missing: str = "den") -> DelayLTI:
+    if not isinstance(sys, DelayLTI) and not hasattr(sys, "ninputs"):
+        raise InvalidParameterError(
+            missing, None, "is required unless the first argument is a system"
+        )
+    out = from_control(sys)
+    return out.with_names(input_names, output_names) if (input_names or output_names) else out
 
 
 def _is_nested(x: Any) -> bool:

@@ -21,6 +21,7 @@ A rational system is a DelayLTI with no delays.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -260,7 +261,27 @@ class DelayLTI:
     __call__ = evaluate
 
     def _evaluate(self, pts: np.ndarray) -> np.ndarray:
-        """Transfer matrix at each point: array ``(len(pts), ny, nu)``."""
+        """Transfer matrix at each point: array ``(len(pts), ny, nu)``; at a pole of the rational
+        part its limit, or ``inf`` where it diverges (:mod:`.evaluation`)."""
+        from .evaluation import limit_values, near_eigenvalues
+
+        eig = self._eigenvalues
+        near = near_eigenvalues(eig, pts)
+        out = np.empty((pts.size, self.noutputs, self.ninputs), dtype=complex)
+        try:
+            out[~near] = self._evaluate_direct(pts[~near])
+        except np.linalg.LinAlgError:  # a characteristic root of the delay closure at a point
+            for i in np.flatnonzero(~near):
+                try:
+                    out[i] = self._evaluate_direct(pts[i:i + 1])[0]
+                except np.linalg.LinAlgError:
+                    near[i] = True
+        for i in np.flatnonzero(near):
+            out[i] = limit_values(self, eig, complex(pts[i]))
+        return out
+
+    def _evaluate_direct(self, pts: np.ndarray) -> np.ndarray:
+        """The LFT formula at points that are not poles of the rational part."""
         n, nu, ny, nw = self.nstates, self.ninputs, self.noutputs, self.ndelays
         b = np.hstack([self.B1, self.B2])
         c = np.vstack([self.C1, self.C2])
@@ -277,14 +298,82 @@ class DelayLTI:
         lhs = np.eye(nw) - p22 * delta[:, None, :]
         return p11 + (p12 * delta[:, None, :]) @ np.linalg.solve(lhs, p21)
 
+    @cached_property
+    def _eigenvalues(self) -> np.ndarray:
+        return self.poles_rational()
+
     def poles_rational(self) -> np.ndarray:
         """Eigenvalues of ``A`` (the rational part's poles, not the loop's characteristic roots)."""
         return np.linalg.eigvals(self.A) if self.nstates else np.zeros(0, dtype=complex)
 
     def dcgain(self) -> np.ndarray | float:
-        """Gain at s = 0 (real part); a pole at 0 makes the rational solve fail."""
+        """Gain at s = 0 (real part): the limit ``G(0)``, ``inf`` where an entry diverges.
+
+        Examples
+        --------
+        >>> import smithpred as sp
+        >>> G = sp.tf([20], [1, 0]) * sp.delay(0.2)
+        >>> G.dcgain(), round(sp.feedback(G).dcgain(), 12)
+        (inf, 1.0)
+        """
         g = self.evaluate(0.0)
         return float(np.real(g)) if self.is_siso else np.real(g)
+
+    def poles(self) -> np.ndarray:
+        """Poles of a rational system (eigenvalues of ``A``, as python-control's ``poles``).
+
+        Raises
+        ------
+        UnsupportedOperationError
+            For a system with delays: it has infinitely many characteristic roots; use
+            :func:`smithpred.rightmost_roots` (and :func:`smithpred.is_stable`).
+        """
+        self._require_rational("poles", "the rightmost characteristic roots")
+        return self.poles_rational()
+
+    def zeros(self) -> np.ndarray:
+        """Invariant zeros of a rational system (python-control's ``zeros``).
+
+        Raises
+        ------
+        UnsupportedOperationError
+            For a system with delays (use :func:`smithpred.rightmost_roots` on the system whose
+            roots you want, e.g. the loop's numerator).
+        """
+        self._require_rational("zeros", "characteristic roots")
+        return np.asarray(self.to_control().zeros())
+
+    def _require_rational(self, what: str, instead: str) -> None:
+        if not self.is_rational:
+            raise UnsupportedOperationError(
+                f"{what}() needs a rational system; this one has the delay(s) {list(self.delays)} "
+                f"s and infinitely many roots: use smithpred.rightmost_roots(sys) for {instead}, "
+                "smithpred.is_stable(sys) for a verdict, or sys.pade(order) for an approximation"
+            )
+
+    def to_frd(self, omega: Any):
+        """Exact frequency response as a ``control.FrequencyResponseData`` (python-control's
+        ``bode_plot``, ``nyquist_plot`` and ``margin`` then work on exact data).
+
+        Examples
+        --------
+        >>> import numpy as np, smithpred as sp
+        >>> frd = (sp.tf([20], [1, 0]) * sp.delay(0.2)).to_frd([1.0, 20.0, 100.0])
+        >>> bool(np.isclose(abs(frd.eval(20.0)), 1.0))
+        True
+        """
+        import control
+
+        w = np.atleast_1d(np.asarray(omega, dtype=float)).reshape(-1)
+        if w.size == 0 or not np.all(np.isfinite(w)) or np.any(w < 0):
+            raise InvalidParameterError("omega", omega, "frequencies must be finite and >= 0")
+        data = np.asarray(self.frequency_response(w)).reshape(self.noutputs, self.ninputs, w.size)
+        names = {}
+        if self.input_names:
+            names["inputs"] = list(self.input_names)
+        if self.output_names:
+            names["outputs"] = list(self.output_names)
+        return control.frd(data, w, **names)
 
     # ------------------------------------------------------------------ Padé
     def pade(self, order: int | Any = 2):
