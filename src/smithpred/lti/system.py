@@ -485,18 +485,19 @@ class DelayLTI:
         return result
 
     def __repr__(self) -> str:
-        return (
-            f"DelayLTI(noutputs={self.noutputs}, ninputs={self.ninputs}, nstates={self.nstates}, "
-            f"delays={list(self.delays)})"
-        )
+        from .display import system_repr
+
+        return system_repr(self)
 
     def __str__(self) -> str:
-        lines = [repr(self)]
-        if self.input_names:
-            lines.append(f"  inputs:  {', '.join(self.input_names)}")
-        if self.output_names:
-            lines.append(f"  outputs: {', '.join(self.output_names)}")
-        return "\n".join(lines)
+        from .display import system_str
+
+        return system_str(self)
+
+    def _repr_latex_(self) -> str | None:
+        from .display import system_latex
+
+        return system_latex(self)
 
     @classmethod
     def from_control(cls, sys: Any) -> DelayLTI:
