@@ -50,6 +50,11 @@ class PlantFamily:
     values: np.ndarray
     labels: tuple[str, ...]
 
+    def __repr__(self) -> str:
+        from .._summary import compact_repr
+
+        return compact_repr(self)
+
     def __len__(self) -> int:
         return self.values.shape[0]
 

@@ -96,6 +96,40 @@ class Margins:
     vector_margin_frequency: float
     stable: bool
 
+    def _gm(self, which: str) -> str:
+        k = getattr(self, f"gain_margin_{which}")
+        if k is None:
+            return "none"
+        w = getattr(self, f"gain_margin_{which}_frequency")
+        return f"{k:.4g} ({20 * math.log10(k):.3g} dB) at {w:.4g} rad/s"
+
+    def _pm(self) -> str:
+        if self.phase_margin_deg is None:
+            return "none (no gain crossover)"
+        return f"{self.phase_margin_deg:.4g} deg at {self.crossover_frequency:.4g} rad/s"
+
+    def __repr__(self) -> str:
+        return (f"Margins(stable={self.stable}, GM lower {self._gm('lower')}, GM upper "
+                f"{self._gm('upper')}, PM {self._pm()}, DM {self.delay_margin_s:.4g} s, VM "
+                f"{self.vector_margin:.4g} at {self.vector_margin_frequency:.4g} rad/s; "
+                f"{len(self.crossovers)} gain and {len(self.phase_crossovers)} phase crossovers)")
+
+    def __str__(self) -> str:
+        """An ``allmargin``-style summary; every crossover is in the attributes."""
+        rows = [
+            ("stable (exact)", str(self.stable)),
+            ("gain margin, lower", self._gm("lower")),
+            ("gain margin, upper", self._gm("upper")),
+            ("phase margin", self._pm()),
+            ("delay margin", f"{self.delay_margin_s:.4g} s"),
+            ("vector margin", f"{self.vector_margin:.4g} at {self.vector_margin_frequency:.4g} "
+                              "rad/s"),
+        ]
+        lines = ["Margins"] + [f"  {k:<20}{v}" for k, v in rows]
+        lines.append(f"  ({len(self.crossovers)} gain crossovers in .crossovers, "
+                     f"{len(self.phase_crossovers)} phase crossovers in .phase_crossovers)")
+        return "\n".join(lines)
+
 
 def _brackets(values: np.ndarray) -> np.ndarray:
     """Intervals where the sign bit changes (an exact zero at a grid point counts once)."""

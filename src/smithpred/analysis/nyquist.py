@@ -39,6 +39,11 @@ class NyquistData:
     omega: np.ndarray
     response: np.ndarray
 
+    def __repr__(self) -> str:
+        from .._summary import compact_repr
+
+        return compact_repr(self)
+
     @property
     def real(self) -> np.ndarray:
         """``Re G(jω)``."""

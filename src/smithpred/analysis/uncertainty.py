@@ -52,6 +52,11 @@ class MultiplicativeUncertainty:
     nominal: DelayLTI
     true: DelayLTI
 
+    def __repr__(self) -> str:
+        from .._summary import compact_repr
+
+        return compact_repr(self)
+
     def frequency_response(self, omega: Any) -> np.ndarray:
         """``Δm(jω)`` at the frequencies ``omega`` (rad/s)."""
         w = _omega(omega)
@@ -113,6 +118,11 @@ class RobustStability:
     peak: np.ndarray
     small_gain: np.ndarray
     stable: np.ndarray
+
+    def __repr__(self) -> str:
+        from .._summary import compact_repr
+
+        return compact_repr(self)
 
     @property
     def robustly_stable(self) -> bool:

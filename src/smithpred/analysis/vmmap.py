@@ -60,6 +60,11 @@ class VectorMarginMap:
     vm: np.ndarray
     stable: np.ndarray
 
+    def __repr__(self) -> str:
+        from .._summary import compact_repr
+
+        return compact_repr(self)
+
     @property
     def vm_where_stable(self) -> np.ndarray:
         """``vm`` with NaN where the loop is unstable."""

@@ -240,6 +240,11 @@ class MatausekMicic:
     eps: float
     system: DelayLTI = field(repr=False)
 
+    def __repr__(self) -> str:
+        from .display import matausek_micic_text
+
+        return matausek_micic_text(self)
+
     @property
     def Kr(self) -> float:
         """Set-point gain ``K_r = 1/(K̂ Tr)``."""

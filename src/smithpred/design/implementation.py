@@ -114,6 +114,11 @@ class PadeImplementation:
     low_frequency_gain: float
     sinusoid_poles: tuple[SinusoidPoleShift, ...] = field(default=())
 
+    def __repr__(self) -> str:
+        from .display import pade_text
+
+        return pade_text(self)
+
     @property
     def system(self) -> DelayLTI:
         """The rational controller as one block, inputs ("r", "y"), output ("u",): u = Cv (r − y).

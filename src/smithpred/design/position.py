@@ -134,6 +134,11 @@ class PositionDesign:
     Tp_denominator: np.ndarray = field(repr=False)
     outer_numerator: np.ndarray = field(repr=False)
 
+    def __repr__(self) -> str:
+        from .display import position_design_text
+
+        return position_design_text(self)
+
     def nominal_Tp(self, Td: float | None = None) -> DelayLTI:
         """Closed-form nominal position loop ``T_p = num/den · e^(−Td s)`` (2.6.1/2.6.2).
 

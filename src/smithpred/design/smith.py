@@ -128,6 +128,11 @@ class SmithPredictor:
     modes_hat: FlexibleArm | None = None
     eps: float = 1e-3
 
+    def __repr__(self) -> str:
+        from .display import smith_predictor_text
+
+        return smith_predictor_text(self)
+
     def __post_init__(self) -> None:
         design = self.design_or_C0 if isinstance(self.design_or_C0, VelocityDesign) else None
         if design is None:

@@ -98,6 +98,11 @@ class VelocityDesign:
     name: str = "general"
     coefficients: Mapping[str, float] = field(default_factory=dict)
 
+    def __repr__(self) -> str:
+        from .display import velocity_design_text
+
+        return velocity_design_text(self)
+
     def __post_init__(self) -> None:
         object.__setattr__(self, "coefficients", MappingProxyType(dict(self.coefficients)))
         for name in ("free_poles", "closed_loop_poles", "T0_numerator", "T0_real_zeros"):

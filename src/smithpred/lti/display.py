@@ -19,7 +19,7 @@ import numpy as np
 if TYPE_CHECKING:  # pragma: no cover - typing only
     from .system import DelayLTI
 
-__all__ = ["system_repr", "system_str", "system_latex", "polynomial_text"]
+__all__ = ["system_repr", "system_str", "system_latex", "polynomial_text", "roots_text"]
 
 _DIGITS = 4
 _CANCEL = 1e-6
@@ -239,3 +239,24 @@ def system_latex(sys: DelayLTI) -> str | None:
     """``$G(s) = ...$`` for notebooks (SISO systems with at most one delay), else None."""
     formula = _formula(sys, latex=True)
     return None if formula is None else f"$G(s) = {formula}$"
+
+
+def roots_text(roots: np.ndarray, tol: float = 1e-6) -> str:
+    """``-1 (x2), -1 ± 1.414j``: real roots then conjugate pairs (upper half), multiplicities."""
+    roots = np.asarray(roots, dtype=complex).reshape(-1)
+    items: list[list] = []  # [root, count]
+    for r in sorted(roots, key=lambda z: (-z.real, abs(z.imag))):
+        if r.imag < -tol * (1.0 + abs(r)):
+            continue
+        r = complex(r.real, 0.0) if abs(r.imag) <= tol * (1.0 + abs(r)) else r
+        for item in items:
+            if abs(item[0] - r) <= tol * (1.0 + abs(r)):
+                item[1] += 1
+                break
+        else:
+            items.append([r, 1])
+    parts = []
+    for r, count in items:
+        text = _num(r.real) if r.imag == 0 else f"{_num(r.real)} ± {_num(r.imag)}j"
+        parts.append(text + (f" (x{count})" if count > 1 else ""))
+    return ", ".join(parts) if parts else "none"

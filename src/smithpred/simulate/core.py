@@ -62,6 +62,11 @@ class TimeResponse:
     output_names: tuple[str, ...] | None = None
     input_names: tuple[str, ...] | None = None
 
+    def __repr__(self) -> str:
+        from .._summary import compact_repr
+
+        return compact_repr(self)
+
     def output(self, key: int | str) -> np.ndarray:
         """One output row by index or by name (``resp.output("u")``)."""
         rows = np.atleast_2d(self.y)
