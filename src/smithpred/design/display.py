@@ -68,14 +68,16 @@ def pade_text(p: Any) -> str:
     poles = np.roots(np.asarray(p.Cv1.den[0][0], float))
     lines = [
         f"PadeImplementation (order {p.order}, 2.4): Cv1 of degree {poles.size}, type "
-        f"{p.system_type} kept; K1p = {p.K1p:.6g} ({'applied' if p.compensated else 'not applied'})",
+        f"{p.system_type} kept; K1p = {p.K1p:.6g} "
+        f"({'applied' if p.compensated else 'not applied'})",
         f"  poles of Cv1: {roots_text(poles, tol=1e-12)}",
     ]
     for shift in p.sinusoid_poles:
         z = shift.pole
         where = "right half-plane" if z.real > 0 else "left half-plane"
-        lines.append(f"  pole at j{shift.omega:.4g} moved to {z.real:.3g} {'+' if z.imag >= 0 else '-'}"
-                     f" {abs(z.imag):.6g}j (by {shift.shift:.3g} rad/s, {where})")
+        sign = "+" if z.imag >= 0 else "-"
+        lines.append(f"  pole at j{shift.omega:.4g} moved to {z.real:.3g} {sign} "
+                     f"{abs(z.imag):.6g}j (by {shift.shift:.3g} rad/s, {where})")
     unstable = [s for s in p.sinusoid_poles if s.pole.real > 0]
     if unstable:
         lines.append(f"  warning: {len(unstable)} internal-model pole(s) moved into the right "
