@@ -16,6 +16,7 @@ from .loops import (
 )
 from .margins import GainCrossover, Margins, PhaseCrossover, margins
 from .nyquist import NyquistData, nyquist_data
+from .plots import bode_plot, nyquist_plot
 from .roots import rightmost_roots
 from .stability import StabilityReport, is_stable, stability_report
 from .uncertainty import (
@@ -37,6 +38,7 @@ __all__ = [
     "StabilityReport",
     "VectorMarginMap",
     "arm_response",
+    "bode_plot",
     "complementary_sensitivity",
     "corners",
     "disturbance_magnitude",
@@ -47,6 +49,7 @@ __all__ = [
     "monte_carlo",
     "multiplicative_uncertainty",
     "nyquist_data",
+    "nyquist_plot",
     "one_at_a_time",
     "rightmost_roots",
     "robust_stability",

@@ -70,6 +70,24 @@ class VectorMarginMap:
         """``vm`` with NaN where the loop is unstable."""
         return np.where(self.stable, self.vm, np.nan)
 
+    def plot(self, ax: Any = None, nominal: Any = None):
+        """Draw the map (Fig. 3.7): VM where stable, the exact stability boundary; returns the
+        matplotlib Figure (see :func:`.plots.vector_margin_map_plot`).
+
+        Examples
+        --------
+        >>> import matplotlib
+        >>> matplotlib.use("Agg")
+        >>> import numpy as np, smithpred as sp
+        >>> cv = sp.SmithPredictor(sp.design.constant_rejection(1.0, 0.2), 20.0)
+        >>> m = sp.vector_margin_map(cv, sp.tf([1], [1, 0]), K=[10, 20, 60, 120], Td=[0, 0.2, 0.4])
+        >>> m.plot(nominal=(20.0, 0.2)).axes[0].get_xlabel()
+        'true delay Td [s]'
+        """
+        from .plots import vector_margin_map_plot
+
+        return vector_margin_map_plot(self, ax=ax, nominal=nominal)
+
 
 def _axis(name: str, values: Any, minimum: float, strict: bool) -> np.ndarray:
     arr = np.atleast_1d(np.asarray(values, dtype=float)).reshape(-1)

@@ -67,6 +67,37 @@ class TimeResponse:
 
         return compact_repr(self)
 
+    def plot(self, units: Any = None, inputs: bool = False, axes: Any = None,
+             label: str | None = None):
+        """One panel per output, labelled with its name and unit; returns the matplotlib Figure
+        (see :func:`smithpred.simulate.plot.plot_time_response`).
+
+        Examples
+        --------
+        >>> import matplotlib
+        >>> matplotlib.use("Agg")
+        >>> import numpy as np, smithpred as sp
+        >>> r = sp.step_response(sp.tf([1.0], [1.0, 1.0]), np.linspace(0, 5, 51))
+        >>> r.plot(units={"y": "m"}).axes[0].get_ylabel()
+        'y [m]'
+        """
+        from .plot import plot_time_response
+
+        return plot_time_response(self, units=units, inputs=inputs, axes=axes, label=label)
+
+    def to_csv(self, path: Any):
+        """Write ``t``, the outputs and the inputs as CSV columns (:mod:`.export`); returns the
+        path."""
+        from .export import to_csv
+
+        return to_csv(self, path)
+
+    def to_pandas(self):
+        """The response as a ``pandas.DataFrame`` indexed by ``t`` (needs pandas)."""
+        from .export import to_pandas
+
+        return to_pandas(self)
+
     def output(self, key: int | str) -> np.ndarray:
         """One output row by index or by name (``resp.output("u")``)."""
         rows = np.atleast_2d(self.y)
