@@ -19,6 +19,7 @@ __all__ = [
     "InvalidSystemError",
     "WorkLimitError",
     "ModellingAssumptionWarning",
+    "PerformanceWarning",
 ]
 
 
@@ -108,3 +109,7 @@ class WorkLimitError(SmithPredError, ValueError):
 
 class ModellingAssumptionWarning(UserWarning):
     """Parameters break a modelling assumption of the thesis but are still usable."""
+
+
+class PerformanceWarning(UserWarning):
+    """A slower code path is used (e.g. the numpy simulator when numba cannot be imported)."""

@@ -13,15 +13,22 @@ LFT form and :mod:`smithpred.simulate._discretise` for the numerics.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import lru_cache
 from math import ceil
 from typing import Any, Literal
 
 import numpy as np
 
 from .._checks import positive as _check_positive
-from ..errors import DimensionMismatchError, InvalidParameterError, UnsupportedOperationError
+from ..errors import (
+    DimensionMismatchError,
+    InvalidParameterError,
+    PerformanceWarning,
+    UnsupportedOperationError,
+)
 from ..lti import DelayLTI, as_delay_lti
 from . import _kernel
 from ._discretise import choose_step, discretise
@@ -205,15 +212,27 @@ def _call_input(u: Callable, times: np.ndarray, nu: int) -> np.ndarray:
     return vals
 
 
+@lru_cache(maxsize=1)
+def _warn_numpy_fallback() -> None:
+    """Warn once per process that the plain-numpy engine is used."""
+    warnings.warn(
+        "numba cannot be imported: simulating with the plain-numpy engine, about 270x slower "
+        "(numba is a dependency of smithpred: pip install numba)", PerformanceWarning,
+        stacklevel=4,
+    )
+
+
 def _engine(engine: Any):
     if engine == "auto":
+        if not _kernel.HAVE_NUMBA:
+            _warn_numpy_fallback()
         return _kernel.run
     if engine == "numpy":
         return _kernel.run_python
     if engine == "numba":
         if not _kernel.HAVE_NUMBA:
             raise UnsupportedOperationError(
-                "engine='numba' needs the optional 'fast' extra (pip install smithpred[fast])"
+                "engine='numba': numba cannot be imported (pip install numba)"
             )
         return _kernel.run
     raise InvalidParameterError("engine", engine, "must be 'auto', 'numba' or 'numpy'")
@@ -266,7 +285,9 @@ def simulate(sys: Any, t: Any, u: Any = None, *, tol: float = DEFAULT_TOL,
     max_step : float, optional
         Upper bound of the internal step (s).
     engine : {"auto", "numba", "numpy"}
-        The stepping loop: compiled with numba (when installed) or plain numpy; same results.
+        The stepping loop: compiled with numba (the default; "auto" falls back to numpy with a
+        one-time :class:`~smithpred.errors.PerformanceWarning` where numba cannot be imported)
+        or plain numpy; same results.
 
     Returns
     -------
