@@ -112,7 +112,8 @@ class Margins:
         return (f"Margins(stable={self.stable}, GM lower {self._gm('lower')}, GM upper "
                 f"{self._gm('upper')}, PM {self._pm()}, DM {self.delay_margin_s:.4g} s, VM "
                 f"{self.vector_margin:.4g} at {self.vector_margin_frequency:.4g} rad/s; "
-                f"{len(self.crossovers)} gain and {len(self.phase_crossovers)} phase crossovers)")
+                f"{_count(len(self.crossovers), 'gain crossover')}, "
+                f"{_count(len(self.phase_crossovers), 'phase crossover')})")
 
     def __str__(self) -> str:
         """An ``allmargin``-style summary; every crossover is in the attributes."""
@@ -126,9 +127,14 @@ class Margins:
                               "rad/s"),
         ]
         lines = ["Margins"] + [f"  {k:<20}{v}" for k, v in rows]
-        lines.append(f"  ({len(self.crossovers)} gain crossovers in .crossovers, "
-                     f"{len(self.phase_crossovers)} phase crossovers in .phase_crossovers)")
+        lines.append(f"  ({_count(len(self.crossovers), 'gain crossover')} in .crossovers, "
+                     f"{_count(len(self.phase_crossovers), 'phase crossover')} in "
+                     ".phase_crossovers)")
         return "\n".join(lines)
+
+
+def _count(n: int, noun: str) -> str:
+    return f"{n} {noun}{'' if n == 1 else 's'}"
 
 
 def _brackets(values: np.ndarray) -> np.ndarray:

@@ -46,6 +46,11 @@ class StepInfo:
     peak_time: float
     steady_state: float
 
+    def __repr__(self) -> str:
+        from .._summary import compact_repr
+
+        return compact_repr(self)
+
 
 def _signal(t: Any, y: Any, name: str = "y") -> tuple[np.ndarray, np.ndarray]:
     try:
