@@ -65,6 +65,7 @@ def report(setup: Any) -> dict[str, Any]:
     d = setup.design
     c = setup.controller
     pade = pade_implementation(c, order=cfg.controller.pade_order)
+    consistent = _pade_consistent(c, cfg.controller.pade_order) if d.sinusoids else None
     residuals = d.verify()
     r0 = cfg.controller.R0_hat
     return {
@@ -97,10 +98,30 @@ def report(setup: Any) -> dict[str, Any]:
         },
         "filter": {"omega_h": setup.omega_h},
         "pade": _pade_json(pade),
+        "pade_consistent": consistent,
+    }
+
+
+def _pade_consistent(controller: Any, order: int) -> dict[str, Any]:
+    """The design re-solved for the Padé predictor and its implementation (issue: 2.4 moves
+    the internal-model poles off the axis)."""
+    from dataclasses import replace
+
+    from ..design import pade_consistent_design, pade_implementation
+
+    d = pade_consistent_design(controller.design, order)
+    impl = pade_implementation(replace(controller, design_or_C0=d), order=order)
+    return {
+        "order": order,
+        "C0": tf_json(d.C0),
+        "interpolation_residual_max_relative": number_json(d.verify().max_relative),
+        "pade": _pade_json(impl),
     }
 
 
 def _pade_json(pade: Any) -> dict[str, Any]:
+    from ..design.display import half_plane
+
     return {
         "order": pade.order,
         "Cv1": tf_json(pade.Cv1),
@@ -110,7 +131,8 @@ def _pade_json(pade: Any) -> dict[str, Any]:
         "compensated": bool(pade.compensated),
         "system_type": int(pade.system_type),
         "sinusoid_poles": [
-            {"omega": p.omega, "pole": complex_json([p.pole])[0], "shift": p.shift}
+            {"omega": p.omega, "pole": complex_json([p.pole])[0], "shift": p.shift,
+             "half_plane": half_plane(p)}
             for p in pade.sinusoid_poles
         ],
     }
@@ -169,7 +191,26 @@ def _print(rep: dict[str, Any]) -> None:
         z = complex(sp["pole"]["re"], sp["pole"]["im"])
         print(f"  pole at j{sp['omega']:g} moved to {z.real:.4g} + {z.imag:.6g}j "
               f"(by {sp['shift']:.3g} rad/s)")
+    right = [f"j{sp['omega']:g}" for sp in p["sinusoid_poles"]
+             if sp["half_plane"] == "right half-plane"]
+    if right:
+        print(f"  warning: the internal-model pole(s) at {', '.join(right)} moved into the right "
+              "half-plane: this rational Cv1 is unstable on its own")
     print(f"  Cv = R̂ε^-1 · Cv1: a rational state space with {p['Cv_states']} states")
+    if rep["pade_consistent"] is not None:
+        _print_consistent(rep["pade_consistent"])
+
+
+def _print_consistent(pc: dict[str, Any]) -> None:
+    p = pc["pade"]
+    print()
+    print("Padé-consistent design: C0 re-solved with e^(-T̂d s) replaced by its "
+          f"Padé({pc['order']}) approximant (sp.design.pade_consistent_design)")
+    print(f"  C0(s) = ({poly_str(pc['C0']['num'])}) / ({poly_str(pc['C0']['den'])})")
+    print(f"  poles of Cv1: {roots_str([complex(z['re'], z['im']) for z in p['Cv1_poles']])}")
+    worst = max(abs(sp["pole"]["re"]) / sp["omega"] for sp in p["sinusoid_poles"])
+    print(f"  internal-model poles on the axis (largest |Re|/ω = {worst:.2g}); same closed-loop "
+          f"poles; Padé conditions met to {pc['interpolation_residual_max_relative']:.2e}")
 
 
 def run(args: argparse.Namespace) -> int:

@@ -14,7 +14,7 @@ import numpy as np
 from ..lti.display import polynomial_text, roots_text
 
 __all__ = ["tf_text", "rejects_text", "velocity_design_text", "smith_predictor_text",
-           "pade_text", "position_design_text", "matausek_micic_text"]
+           "pade_text", "half_plane", "position_design_text", "matausek_micic_text"]
 
 
 def tf_text(tf: Any) -> str:
@@ -74,16 +74,24 @@ def pade_text(p: Any) -> str:
     ]
     for shift in p.sinusoid_poles:
         z = shift.pole
-        where = "right half-plane" if z.real > 0 else "left half-plane"
         sign = "+" if z.imag >= 0 else "-"
         lines.append(f"  pole at j{shift.omega:.4g} moved to {z.real:.3g} {sign} "
-                     f"{abs(z.imag):.6g}j (by {shift.shift:.3g} rad/s, {where})")
-    unstable = [s for s in p.sinusoid_poles if s.pole.real > 0]
+                     f"{abs(z.imag):.6g}j (by {shift.shift:.3g} rad/s, {half_plane(shift)})")
+    unstable = [s for s in p.sinusoid_poles if half_plane(s) == "right half-plane"]
     if unstable:
-        lines.append(f"  warning: {len(unstable)} internal-model pole(s) moved into the right "
-                     "half-plane: the rational controller is unstable on its own; the Padé-"
-                     "consistent design (pade_consistent_design) keeps them on the axis")
+        lines.append(f"  warning: {len(unstable)} internal-model pole(s) in the right half-plane: "
+                     "the rational Cv1 is unstable on its own; "
+                     "sp.design.pade_consistent_design(design, order) puts them on the axis")
     return "\n".join(lines)
+
+
+def half_plane(shift: Any) -> str:
+    """Where a moved internal-model pole lies: on the axis to rounding (|Re| <= 1e-10·ω),
+    or in the right or left half-plane."""
+    re = shift.pole.real
+    if abs(re) <= 1e-10 * shift.omega:
+        return "on the axis"
+    return "right half-plane" if re > 0 else "left half-plane"
 
 
 def position_design_text(p: Any) -> str:

@@ -32,13 +32,19 @@ m0 + 1 ≤ 2n — for every design of 2.3 with the thesis's n = 2 — and matter
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 from math import factorial
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..errors import IllConditionedError, InvalidParameterError, InvalidSystemError
+from ..errors import (
+    IllConditionedError,
+    InvalidParameterError,
+    InvalidSystemError,
+    ModellingAssumptionWarning,
+)
 from ..lti import DelayLTI, from_control, gain, pade_coefficients, series, tf
 from .smith import SmithPredictor
 from .velocity import (
@@ -167,15 +173,16 @@ def _exact_type(num: np.ndarray, den: np.ndarray, tau: float) -> int:
     return k - 1
 
 
-def pade_implementation(controller: SmithPredictor, order: int = 2,
+def pade_implementation(controller: SmithPredictor, order: int | None = None,
                         compensate: bool = True) -> PadeImplementation:
     """The Padé implementation of a Smith predictor's Cv1 (2.34) and Cv, (2.4).
 
     Parameters
     ----------
     controller : SmithPredictor
-    order : int
-        Padé order n >= 1 (the thesis uses 2).
+    order : int, optional
+        Padé order n >= 1: by default the order a Padé-consistent design was solved for
+        (:func:`~smithpred.design.velocity.pade_consistent_design`), else 2 (the thesis's).
     compensate : bool
         Multiply by the static-gain compensation K1p (2.4).
 
@@ -202,9 +209,18 @@ def pade_implementation(controller: SmithPredictor, order: int = 2,
         raise InvalidSystemError(
             f"pade_implementation needs a SmithPredictor; got {type(controller).__name__}"
         )
+    solved_for = controller.design.pade_order if controller.design is not None else None
+    if order is None:
+        order = solved_for or 2
     if isinstance(order, bool) or not isinstance(order, (int, np.integer)) or order < 1:
         raise InvalidParameterError("order", order, "the Padé order must be an integer >= 1")
     n = int(order)
+    if solved_for is not None and solved_for != n:
+        warnings.warn(
+            f"the design was solved for Padé order {solved_for}, the implementation uses {n}: "
+            "its internal-model poles are then only approximately on the axis",
+            ModellingAssumptionWarning, stacklevel=2,
+        )
     T, K = controller.Td_hat, controller.K_hat
     nc = np.asarray(controller.C0.num[0][0], float)
     dc = np.asarray(controller.C0.den[0][0], float)

@@ -121,6 +121,21 @@ def _taylor_exp(tau: float, s0: complex, order: int) -> np.ndarray:
     return np.exp(-tau * s0) * np.array([(-tau) ** i / factorial(i) for i in k])
 
 
+def _taylor_delay(tau: float, s0: complex, order: int, pade_order: int | None) -> np.ndarray:
+    """Ascending Taylor coefficients at s0 of e^(−tau s), or of its (n, n) Padé approximant
+    N_n/D_n when ``pade_order = n`` (series division; D_n has no zero on the axis)."""
+    if pade_order is None or tau == 0:
+        return _taylor_exp(tau, s0, order)
+    from ..lti.pade import pade_coefficients
+
+    num, den = pade_coefficients(tau, pade_order)
+    tn, td = _taylor(num, s0, order), _taylor(den, s0, order)
+    out = np.zeros(order + 1, dtype=complex)
+    for k in range(order + 1):
+        out[k] = (tn[k] - np.dot(out[:k], td[k:0:-1])) / td[0]
+    return out
+
+
 def _mul(x: np.ndarray, y: np.ndarray, order: int) -> np.ndarray:
     return np.convolve(x, y)[: order + 1]
 
@@ -156,9 +171,14 @@ def _equilibrated(M: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def solve_numerator(
-    a: float, Td_hat: float, D: np.ndarray, conditions: tuple[InterpolationCondition, ...]
+    a: float, Td_hat: float, D: np.ndarray, conditions: tuple[InterpolationCondition, ...],
+    pade_order: int | None = None,
 ) -> tuple[np.ndarray, float]:
     """Solve the interpolation conditions for N (deg N = r − 1), MATH.md §3.
+
+    With ``pade_order = n`` the conditions are those of the Padé-approximated predictor:
+    e^(−T̂d s) in Ψ is replaced by its (n, n) Padé approximant, so the rational Cv1 of the Padé
+    implementation (2.4) of that order has its internal-model poles exactly where asked.
 
     Parameters
     ----------
@@ -190,7 +210,7 @@ def solve_numerator(
     row = 0
     for s0, orders in _by_point(conditions).items():
         K = max(orders)
-        tE = _taylor_exp(Td_hat, s0, K)
+        tE = _taylor_delay(Td_hat, s0, K, pade_order)
         ts = _taylor(np.array([1.0, 0.0]), s0, K)
         tA = _mul(_mul(_taylor(np.array([1.0, a]), s0, K), ts + a * (_one(K) - tE), K),
                   _taylor(D, s0, K), K)
@@ -217,17 +237,18 @@ def solve_numerator(
 
 def condition_residuals(
     Td_hat: float, c0_num: np.ndarray, c0_den: np.ndarray,
-    conditions: tuple[InterpolationCondition, ...],
+    conditions: tuple[InterpolationCondition, ...], pade_order: int | None = None,
 ) -> ConditionResiduals:
     """Residuals of the conditions for C0 = c0_num/c0_den, from Φ = s·den + num·(1 − e^(−T̂d s)).
 
     Φ = Ψ·(common factor) computed from C0's own coefficients, an independent path from the solve.
+    With ``pade_order``, e^(−T̂d s) is its Padé approximant (see :func:`solve_numerator`).
     """
     absolute = np.zeros(len(conditions))
     relative = np.zeros(len(conditions))
     for i, c in enumerate(conditions):
         K = c.order
-        tE = _taylor_exp(Td_hat, c.point, K)
+        tE = _taylor_delay(Td_hat, c.point, K, pade_order)
         t_sd = _mul(_taylor(np.array([1.0, 0.0]), c.point, K), _taylor(c0_den, c.point, K), K)
         t_n = _taylor(c0_num, c.point, K)
         t_nE = _mul(t_n, tE, K)

@@ -45,6 +45,7 @@ __all__ = [
     "constant_ramp_rejection",
     "constant_sinusoid_rejection",
     "constant_ramp_sinusoid_rejection",
+    "pade_consistent_design",
 ]
 
 
@@ -81,6 +82,10 @@ class VelocityDesign:
     coefficients : mapping of str to float
         The thesis's named coefficients of the preset (e.g. b, c of (2.18)); empty for the
         general design. Read-only, like the arrays.
+    pade_order : int or None
+        None: the conditions hold for the exact predictor e^(−T̂d s). n: they were solved for
+        the Padé(n)-approximated predictor (:func:`pade_consistent_design`), so the Padé
+        implementation of order n has its internal-model poles exactly on the axis.
     """
 
     a: float
@@ -97,6 +102,7 @@ class VelocityDesign:
     condition_number: float
     name: str = "general"
     coefficients: Mapping[str, float] = field(default_factory=dict)
+    pade_order: int | None = None
 
     def __repr__(self) -> str:
         from .display import velocity_design_text
@@ -118,7 +124,7 @@ class VelocityDesign:
         """
         return condition_residuals(
             self.Td_hat, np.asarray(self.C0.num[0][0], float), np.asarray(self.C0.den[0][0], float),
-            self.conditions,
+            self.conditions, self.pade_order,
         )
 
     @property
@@ -232,11 +238,12 @@ def _real_zeros(num: np.ndarray) -> np.ndarray:
 
 
 def _design(Td_hat: float, a: float, system_type: int, sinusoids: tuple[tuple[float, int], ...],
-            D: np.ndarray, free_poles: np.ndarray, name: str) -> VelocityDesign:
+            D: np.ndarray, free_poles: np.ndarray, name: str,
+            pade_order: int | None = None) -> VelocityDesign:
     import control
 
     conditions = interpolation_conditions(system_type, sinusoids)
-    N, cond = solve_numerator(a, Td_hat, D, conditions)
+    N, cond = solve_numerator(a, Td_hat, D, conditions, pade_order)
     Q = control.tf(N, D)
     C0 = c0_from_q(a, Q)
     design = VelocityDesign(
@@ -245,7 +252,7 @@ def _design(Td_hat: float, a: float, system_type: int, sinusoids: tuple[tuple[fl
         closed_loop_poles=np.concatenate([[-a, -a], free_poles]).astype(complex),
         T0_numerator=np.asarray(C0.num[0][0], float),
         T0_real_zeros=_real_zeros(np.asarray(C0.num[0][0], float)),
-        conditions=conditions, condition_number=cond, name=name,
+        conditions=conditions, condition_number=cond, name=name, pade_order=pade_order,
     )
     worst = design.verify().max_relative
     if not worst <= RESIDUAL_LIMIT:
@@ -315,6 +322,54 @@ def internal_model_design(
     return _design(Td_hat, a, system_type, sinusoids, D, poles, "general")
 
 
+
+
+def pade_consistent_design(design: VelocityDesign, order: int = 2) -> VelocityDesign:
+    """The same design re-solved for the Padé-approximated predictor (2.4), MATH.md §5.
+
+    The Padé implementation replaces e^(−T̂d s) in Cv1 by its (n, n) Padé approximant, which
+    moves the ±jω poles of the internal model slightly (for 2.3.3 into the right half-plane,
+    +2.6e-6 ± 1.5j). Here the interpolation conditions are solved with that approximant in place
+    of the exponential, so the rational Cv1 of
+    ``pade_implementation(SmithPredictor(result, K̂), order)`` has its poles at 0 and ±jω
+    exactly, while the closed-loop poles −a, −a and the free poles are kept. The predictor then
+    differs from the exact one by the Padé error, as any Padé implementation does.
+
+    Parameters
+    ----------
+    design : VelocityDesign
+        An exact-predictor design (any preset or :func:`internal_model_design`).
+    order : int
+        Padé order n >= 1 of the implementation it is for.
+
+    Returns
+    -------
+    VelocityDesign
+        With ``pade_order = order``; its :meth:`~VelocityDesign.verify` checks the Padé
+        conditions.
+
+    Examples
+    --------
+    >>> import numpy as np, smithpred as sp
+    >>> d = sp.design.constant_sinusoid_rejection(a=1, e=2, f=3, omega_d=1.5, Td_hat=0.2)
+    >>> impl = sp.design.pade_implementation(sp.SmithPredictor(pade_consistent_design(d), 20.0))
+    >>> abs(impl.sinusoid_poles[0].pole.real) < 1e-12
+    True
+    """
+    if not isinstance(design, VelocityDesign):
+        raise InvalidParameterError("design", design, "must be a VelocityDesign")
+    if isinstance(order, bool) or not isinstance(order, (int, np.integer)) or order < 1:
+        raise InvalidParameterError("order", order, "the Padé order must be an integer >= 1")
+    if design.system_type > 2 * order:
+        raise InvalidParameterError(
+            "order", order, f"a Padé order n keeps a pole of order <= 2n at 0; this design has "
+            f"type {design.system_type}: use order >= {(design.system_type + 1) // 2}",
+        )
+    free = np.asarray(design.free_poles, dtype=complex)
+    D = np.real(np.poly(free)) if free.size else np.array([1.0])
+    base = design.name.split(",")[0]
+    return _design(design.Td_hat, design.a, design.system_type, design.sinusoids, D, free,
+                   f"{base}, Padé({int(order)})-consistent", pade_order=int(order))
 
 
 def _positive(name: str, value: Any) -> float:
