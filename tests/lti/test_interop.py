@@ -20,8 +20,8 @@ def test_integrating_plant_has_infinite_dc_gain_and_its_loop_unity():
     assert sp.feedback(G).dcgain() == pytest.approx(1.0, abs=1e-12)
 
 
-@settings(max_examples=25, deadline=None)
-@given(k=st.floats(0.1, 50.0), L=st.floats(0.01, 2.0), a=st.floats(0.1, 10.0))
+@settings(max_examples=40, deadline=None)
+@given(k=st.floats(0.001, 50.0), L=st.floats(0.01, 2.0), a=st.floats(0.1, 10.0))
 def test_unity_feedback_of_any_integrating_loop_has_unit_dc_gain(k, L, a):
     loop = sp.tf([k * a], [1.0, a, 0.0]) * sp.delay(L)      # k a / (s (s + a)) e^(-Ls)
     assert sp.feedback(loop).dcgain() == pytest.approx(1.0, abs=1e-9)
