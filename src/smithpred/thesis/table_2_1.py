@@ -50,6 +50,10 @@ def build(ctx: ThesisContext) -> Item:
             "system_type": int(row.system_type),
             "sinusoid_pole_shift": shift,
         }
+    consistent = _consistent_shifts(ctx, table)
+    for name, shift in consistent.items():
+        results[name]["pade_consistent_sinusoid_pole_shift"] = shift
+    best = max((x for v in consistent.values() for x in v), default=0.0)
     types_ok = all(int(r.system_type) == ctx.designs[r.design].system_type for r in table.rows)
     worst = max(shifts, key=lambda dp: dp[1].shift)
     k1p = [float(r.K1p) for r in table.rows]
@@ -73,11 +77,16 @@ def build(ctx: ThesisContext) -> Item:
                   "poles at desired locations",
                   f"largest shift {fmt(worst[1].shift, 3)} rad/s ({worst[0]}: pole at "
                   f"{fmt(worst[1].pole.real, 4)} ± {fmt(abs(worst[1].pole.imag), 5)}j instead "
-                  f"of ±{fmt(worst[1].omega, 3)}j)",
+                  f"of ±{fmt(worst[1].omega, 3)}j"
+                  + (", in the right half-plane: Cv1 unstable on its own)"
+                     if any(p.pole.real > 0 for _, p in shifts) else ")"),
                   worst[1].shift <= NEAR * worst[1].omega,
                   note="Approximately: the (2, 2) Padé phase error at ω_d T̂d = 0.3 rad is "
                        "O(10⁻⁵), so the poles move by that order and a 1.5 rad/s load is "
-                       "attenuated by a deep notch rather than removed exactly.",
+                       "attenuated by a deep notch rather than removed exactly. The "
+                       "Padé-consistent design (C0 solved for the Padé predictor, "
+                       "design.pade_consistent_design) keeps them: largest shift "
+                       f"{fmt(best, 2)} rad/s.",
                   why="(1 − Padé(jω_d))/(jω_d) ≠ (1 − e^(−jω_d T̂d))/(jω_d), so the interpolation "
                       "condition (2.21) holds only approximately and the poles of Cv1 move off "
                       "±jω_d (a sinusoid is then attenuated, not rejected exactly)."),
@@ -93,3 +102,16 @@ def build(ctx: ThesisContext) -> Item:
         results={"table_2_1": results},
         comparison=rows,
     )
+
+
+def _consistent_shifts(ctx: ThesisContext, table) -> dict[str, list[float]]:
+    """|pole − jω_d| of the Padé(2) Cv1 of each sinusoid design re-solved for the Padé predictor."""
+    out = {}
+    for row in table.rows:
+        d = ctx.designs[row.design]
+        if not d.sinusoids:
+            continue
+        dp = design.pade_consistent_design(d, order=2)
+        impl = design.pade_implementation(design.SmithPredictor(dp, K_HAT), order=2)
+        out[row.design] = [float(p.shift) for p in impl.sinusoid_poles]
+    return out
