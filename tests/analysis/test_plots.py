@@ -57,7 +57,7 @@ def test_nyquist_compresses_the_branch_through_infinity_and_labels_circles():
 def test_nyquist_of_a_loop_with_a_pole_on_the_axis_closes_it_by_an_arc():
     # 1/(s^2 + 1) e^(-0.1s)·4: passes through infinity at ω = 1
     loop = sp.tf([4.0], [1.0, 0.0, 1.0]) * sp.delay(0.1)
-    fig = sp.nyquist_plot(loop, np.linspace(0.01, 5, 2000))
+    fig = sp.nyquist_plot(loop, np.linspace(0.01, 5, 2000), max_magnitude=4.0)
     dotted = [ln for ln in fig.axes[0].lines if ln.get_linestyle() == ":"]
     on_circle = [ln for ln in dotted
                  if np.allclose(np.hypot(ln.get_xdata(), ln.get_ydata()), 8.0)]

@@ -184,7 +184,7 @@ def _through_infinity(resp: np.ndarray, R: float) -> list[tuple[int, int]]:
     return [(int(i), int(i) + 1) for i in idx]
 
 
-def nyquist_plot(L: Any, omega: Any = None, *, margins: Any = None, max_magnitude: float = 4.0,
+def nyquist_plot(L: Any, omega: Any = None, *, margins: Any = None, max_magnitude: float = 2.5,
                  markers: Any = None, ax: Any = None, label: str | None = None):
     """Nyquist plot of a SISO loop gain with exact delays, its margins and the circles.
 
@@ -230,8 +230,9 @@ def nyquist_plot(L: Any, omega: Any = None, *, margins: Any = None, max_magnitud
     resp = g.frequency_response(w)
     shown, big = _compress(resp, R)
     plt = _pyplot()
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(6.5, 6.0))
+    created = ax is None
+    if created:
+        fig, ax = plt.subplots(figsize=(9.5, 6.0))
     else:
         fig = ax.figure
     breaks = _through_infinity(resp, R)
@@ -255,6 +256,9 @@ def nyquist_plot(L: Any, omega: Any = None, *, margins: Any = None, max_magnitud
         a0, a1 = np.angle(resp[i]), np.angle(resp[j])
         _arc(ax, a0, a1, 2.0 * R, color)
         _arc(ax, -a1, -a0, 2.0 * R, color)
+    if big.any():
+        ax.plot([], [], "--", color=color, lw=1.2,
+                label=f"|G| > {R:g}, compressed (∞ at radius {2 * R:g})")
     if np.abs(resp[0]) > R and np.isinf(g.evaluate(0.0)):   # integrators: the arc 0- to 0+
         _arc(ax, -np.angle(resp[0]), np.angle(resp[0]), 2.0 * R, color)
     _arrows(ax, w, shown, big, color)
@@ -270,7 +274,9 @@ def nyquist_plot(L: Any, omega: Any = None, *, margins: Any = None, max_magnitud
     ax.set_xlim(-lim, lim)
     ax.set_ylim(-lim, lim)
     ax.grid(True, alpha=0.3)
-    ax.legend(loc="upper right", fontsize="small")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize="small")
+    if created:
+        fig.tight_layout()
     return fig
 
 
