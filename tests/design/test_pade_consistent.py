@@ -56,7 +56,7 @@ def test_pade_consistent_design_has_its_poles_exactly_on_the_axis_and_a_stable_l
     assert impl.order == 2 and impl.system_type == 1
     assert _axis_residual(impl, 1.5) < 1e-14
     assert abs(impl.sinusoid_poles[0].pole.real) < 1e-12
-    assert "on the axis" in repr(impl) and "warning" not in repr(impl)
+    assert "pole at j1.5 kept on the axis" in repr(impl) and "warning" not in repr(impl)
     loop = sp.velocity_loop(ARM, impl)          # rational controller, exact-delay arm
     assert sp.is_stable(loop)
     # the 1.5 rad/s load is rejected exactly (the thesis's Padé Cv1: 4.5e-5)

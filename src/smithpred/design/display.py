@@ -74,14 +74,17 @@ def pade_text(p: Any) -> str:
     ]
     for shift in p.sinusoid_poles:
         z = shift.pole
+        if half_plane(shift) == "on the axis":
+            lines.append(f"  pole at j{shift.omega:.4g} kept on the axis (to rounding)")
+            continue
         sign = "+" if z.imag >= 0 else "-"
         lines.append(f"  pole at j{shift.omega:.4g} moved to {z.real:.3g} {sign} "
                      f"{abs(z.imag):.6g}j (by {shift.shift:.3g} rad/s, {half_plane(shift)})")
     unstable = [s for s in p.sinusoid_poles if half_plane(s) == "right half-plane"]
     if unstable:
         lines.append(f"  warning: {len(unstable)} internal-model pole(s) in the right half-plane: "
-                     "the rational Cv1 is unstable on its own; "
-                     "sp.design.pade_consistent_design(design, order) puts them on the axis")
+                     "the rational Cv1 is unstable on its own;")
+        lines.append("  sp.design.pade_consistent_design(design, order) keeps them on the axis")
     return "\n".join(lines)
 
 

@@ -325,7 +325,7 @@ def internal_model_design(
 
 
 def pade_consistent_design(design: VelocityDesign, order: int = 2) -> VelocityDesign:
-    """The same design re-solved for the Padé-approximated predictor (2.4), MATH.md §5.
+    """The same design re-solved for the Padé-approximated predictor of the implementation (2.4).
 
     The Padé implementation replaces e^(−T̂d s) in Cv1 by its (n, n) Padé approximant, which
     moves the ±jω poles of the internal model slightly (for 2.3.3 into the right half-plane,

@@ -249,6 +249,8 @@ def roots_text(roots: np.ndarray, tol: float = 1e-6) -> str:
         if r.imag < -tol * (1.0 + abs(r)):
             continue
         r = complex(r.real, 0.0) if abs(r.imag) <= tol * (1.0 + abs(r)) else r
+        if abs(r.real) <= 1e-12 * abs(r):  # rounding of a root on the imaginary axis
+            r = complex(0.0, r.imag)
         for item in items:
             if abs(item[0] - r) <= tol * (1.0 + abs(r)):
                 item[1] += 1
@@ -257,6 +259,11 @@ def roots_text(roots: np.ndarray, tol: float = 1e-6) -> str:
             items.append([r, 1])
     parts = []
     for r, count in items:
-        text = _num(r.real) if r.imag == 0 else f"{_num(r.real)} ± {_num(r.imag)}j"
+        if r.imag == 0:
+            text = _num(r.real)
+        elif r.real == 0:
+            text = f"±{_num(r.imag)}j"
+        else:
+            text = f"{_num(r.real)} ± {_num(r.imag)}j"
         parts.append(text + (f" (x{count})" if count > 1 else ""))
     return ", ".join(parts) if parts else "none"
