@@ -1,7 +1,11 @@
 """Printing of DelayLTI: transfer functions with their delays, sizes and names otherwise."""
 
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
 import smithpred as sp
-from smithpred.lti.display import polynomial_text
+from smithpred.lti.display import _siso_parts, polynomial_text
 
 G = sp.tf([20.0], [1.0, 0.0]) * sp.delay(0.2)
 
@@ -51,3 +55,17 @@ def test_polynomial_text():
     assert polynomial_text([1.0, -1.117, 0.0, -0.6]) == "s^3 - 1.117 s^2 - 0.6"
     assert polynomial_text([-2.0, 1.0]) == "-2 s + 1"
     assert polynomial_text([0.0]) == "0"
+
+
+@settings(max_examples=20, deadline=None)
+@given(k=st.floats(0.1, 10.0), p=st.floats(0.1, 5.0), tau=st.floats(0.01, 1.0),
+       c=st.one_of(st.just(0.0), st.floats(0.01, 2.0), st.floats(-2.0, -0.01)))
+def test_single_delay_closed_form_equals_the_system(k, p, tau, c):
+    # G = c + feedback(k/(s + p) e^(-tau s), 1/(s + 1)): all four LFT blocks non-zero
+    g = c + sp.feedback(sp.tf([k], [1.0, p]) * sp.delay(tau), sp.tf([1.0], [1.0, 1.0]))
+    (n11, d11), (nm, dm), (n22, d22) = _siso_parts(g)
+    s = np.array([0.3 + 0.7j, 2.0j, -0.1 + 3.0j])
+    e = np.exp(-tau * s)
+    closed = (np.polyval(n11, s) / np.polyval(d11, s) + np.polyval(nm, s) / np.polyval(dm, s)
+              * e) / (1.0 - np.polyval(n22, s) / np.polyval(d22, s) * e)
+    np.testing.assert_allclose(closed, g.evaluate(s), rtol=1e-7)   # display cancels at 1e-8

@@ -22,7 +22,7 @@ if TYPE_CHECKING:  # pragma: no cover - typing only
 __all__ = ["system_repr", "system_str", "system_latex", "polynomial_text", "roots_text"]
 
 _DIGITS = 4
-_CANCEL = 1e-6
+_CANCEL = 1e-8
 _MAX_REPR = 160
 _MAX_STR = 600
 
@@ -176,9 +176,17 @@ def _sum(terms: list[tuple[str, str]]) -> str:
 
 
 def _formula(sys: DelayLTI, latex: bool) -> str | None:
-    """The SISO transfer function as text, or None when it has no short closed form."""
+    """The SISO transfer function as text, or None when it has no short closed form (or its
+    polynomials cannot be computed: the display then falls back to sizes and delays)."""
     if not sys.is_siso or sys.ndelays > 1:
         return None
+    try:
+        return _closed_form(sys, latex)
+    except (np.linalg.LinAlgError, ValueError):
+        return None
+
+
+def _closed_form(sys: DelayLTI, latex: bool) -> str:
     if sys.is_rational:
         return _fraction(*_polynomials(sys), latex)
     p11, m, p22 = _siso_parts(sys)
