@@ -78,3 +78,14 @@ def test_bad_arguments():
         sp.nyquist_plot(G, max_magnitude=0.5)
     with pytest.raises(InvalidParameterError):
         sp.bode_plot(G, margins="yes")
+
+
+def test_bode_of_a_mimo_system_has_a_panel_pair_per_entry():
+    sys = sp.hstack([G, sp.feedback(G)]).with_names(["r", "d"], ["y"])
+    fig = sp.bode_plot(sys, np.logspace(-1, 1, 30))
+    assert len(fig.axes) == 4
+    assert [ax.get_title() for ax in fig.axes[:2]] == ["from r", "from d"]
+    np.testing.assert_allclose(fig.axes[0].lines[0].get_ydata(),
+                               20 * np.log10(K / np.logspace(-1, 1, 30)), atol=1e-10)
+    with pytest.raises(InvalidParameterError, match="SISO"):
+        sp.bode_plot(sys, margins=True)

@@ -20,9 +20,10 @@ from typing import Any
 import numpy as np
 
 from ..errors import InvalidParameterError
+from ..lti import as_delay_lti
 from .margins import Margins
 from .margins import margins as _margins
-from .nyquist import loop_frequency_grid, siso
+from .nyquist import _scales, loop_frequency_grid, siso
 
 __all__ = ["bode_plot", "nyquist_plot", "vector_margin_map_plot"]
 
@@ -36,8 +37,10 @@ def _pyplot():
 def _grid(sys, omega: Any, bode: bool = False) -> np.ndarray:
     if omega is None:
         w = loop_frequency_grid(sys)
-        if bode and sys.ndelays:  # beyond 30/τ the phase is the delay's straight line
-            w = w[w <= max(30.0 / float(np.min(sys.tau)), 10.0 * w[0])]
+        if bode:  # three decades below the slowest scale; beyond 30/τ the delay's phase line
+            w = w[w >= min(1e-3 * float(np.min(_scales(sys))), w[-1] / 10.0)]
+            if sys.ndelays:
+                w = w[w <= max(30.0 / float(np.min(sys.tau)), 10.0 * w[0])]
         return w
     w = np.atleast_1d(np.asarray(omega, dtype=float)).reshape(-1)
     if w.size < 2 or not np.all(np.isfinite(w)) or np.any(w <= 0):
@@ -57,12 +60,13 @@ def _margins_of(sys, margins: Any) -> Margins | None:
 
 def bode_plot(sys: Any, omega: Any = None, *, margins: Any = None, axes: Any = None,
               label: str | None = None):
-    """Bode plot (magnitude in dB, phase in degrees) of a SISO system with exact delays.
+    """Bode plot (magnitude in dB, phase in degrees) of a system with exact delays.
 
     Parameters
     ----------
     sys : DelayLTI or system-like
-        SISO system (e.g. a loop gain :func:`smithpred.loop_gain`).
+        E.g. a loop gain :func:`smithpred.loop_gain`; a MIMO system gets a (magnitude, phase)
+        pair of rows per output and a column per input, each entry on its own grid.
     omega : array_like, optional
         Frequencies (rad/s, > 0); by default :func:`.nyquist.loop_frequency_grid`.
     margins : bool or Margins, optional
@@ -86,13 +90,14 @@ def bode_plot(sys: Any, omega: Any = None, *, margins: Any = None, axes: Any = N
     >>> [ax.get_ylabel() for ax in fig.axes]
     ['magnitude [dB]', 'phase [deg]']
     """
-    g = siso(sys, "sys")
-    w = _grid(g, omega, bode=True)
-    resp = g.frequency_response(w)
-    with np.errstate(divide="ignore"):
-        mag_db = 20.0 * np.log10(np.abs(resp))
-    phase = np.degrees(np.unwrap(np.angle(resp)))
-    phase -= 360.0 * np.ceil(phase[0] / 360.0) if phase[0] > 0 else 0.0  # start in (−360°, 0°]
+    full = as_delay_lti(sys)
+    if not full.is_siso:
+        if margins not in (None, False) or axes is not None:
+            raise InvalidParameterError("margins/axes", (margins, axes),
+                                        "only for SISO systems (plot G[i, j] for one entry)")
+        return _bode_mimo(full, omega, label)
+    g = siso(full, "sys")
+    w, mag_db, phase = _bode_data(g, omega)
     plt = _pyplot()
     if axes is None:
         fig, (ax_m, ax_p) = plt.subplots(2, 1, sharex=True, figsize=(7.0, 5.5))
@@ -111,6 +116,43 @@ def bode_plot(sys: Any, omega: Any = None, *, margins: Any = None, axes: Any = N
         _bode_margins(ax_m, ax_p, g, m, phase, w)
     if label is not None or m is not None:
         ax_m.legend(loc="best", fontsize="small")
+    return fig
+
+
+def _bode_data(g, omega: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    w = _grid(g, omega, bode=True)
+    resp = g.frequency_response(w)
+    with np.errstate(divide="ignore"):
+        mag_db = 20.0 * np.log10(np.abs(resp))
+    phase = np.degrees(np.unwrap(np.angle(resp)))
+    phase -= 360.0 * np.ceil(phase[0] / 360.0) if phase[0] > 0 else 0.0  # start in (−360°, 0°]
+    return w, mag_db, phase
+
+
+def _bode_mimo(sys, omega: Any, label: str | None):
+    """One (magnitude, phase) pair of rows per output, one column per input."""
+    ny, nu = sys.shape
+    ins = sys.input_names or tuple(f"u{j}" for j in range(nu))
+    outs = sys.output_names or tuple(f"y{i}" for i in range(ny))
+    plt = _pyplot()
+    fig, axs = plt.subplots(2 * ny, nu, sharex=True, squeeze=False,
+                            figsize=(3.6 * nu + 1.5, 2.2 * 2 * ny + 0.8))
+    for i in range(ny):
+        for j in range(nu):
+            w, mag_db, phase = _bode_data(sys[i, j], omega)
+            ax_m, ax_p = axs[2 * i, j], axs[2 * i + 1, j]
+            ax_m.semilogx(w, mag_db, label=label)
+            ax_p.semilogx(w, phase, label=label)
+            for ax in (ax_m, ax_p):
+                ax.grid(True, which="both", alpha=0.3)
+            if i == 0:
+                ax_m.set_title(f"from {ins[j]}")
+            if j == 0:
+                ax_m.set_ylabel(f"{outs[i]}: |·| [dB]")
+                ax_p.set_ylabel(f"{outs[i]}: phase [deg]")
+    for ax in axs[-1]:
+        ax.set_xlabel("frequency [rad/s]")
+    fig.tight_layout()
     return fig
 
 
