@@ -320,40 +320,20 @@ class DelayLTI:
         return float(np.real(g)) if self.is_siso else np.real(g)
 
     def poles(self) -> np.ndarray:
-        """Poles of a rational system (eigenvalues of ``A``, as python-control's ``poles``).
+        """Poles of a rational system (eigenvalues of ``A``); a typed error pointing to
+        :func:`smithpred.rightmost_roots` for a system with delays (:mod:`.interop`)."""
+        from .interop import poles
 
-        Raises
-        ------
-        UnsupportedOperationError
-            For a system with delays: it has infinitely many characteristic roots; use
-            :func:`smithpred.rightmost_roots` (and :func:`smithpred.is_stable`).
-        """
-        self._require_rational("poles", "the rightmost characteristic roots")
-        return self.poles_rational()
+        return poles(self)
 
     def zeros(self) -> np.ndarray:
-        """Invariant zeros of a rational system (python-control's ``zeros``).
+        """Invariant zeros of a rational system; a typed error for a system with delays."""
+        from .interop import zeros
 
-        Raises
-        ------
-        UnsupportedOperationError
-            For a system with delays (use :func:`smithpred.rightmost_roots` on the system whose
-            roots you want, e.g. the loop's numerator).
-        """
-        self._require_rational("zeros", "characteristic roots")
-        return np.asarray(self.to_control().zeros())
-
-    def _require_rational(self, what: str, instead: str) -> None:
-        if not self.is_rational:
-            raise UnsupportedOperationError(
-                f"{what}() needs a rational system; this one has the delay(s) {list(self.delays)} "
-                f"s and infinitely many roots: use smithpred.rightmost_roots(sys) for {instead}, "
-                "smithpred.is_stable(sys) for a verdict, or sys.pade(order) for an approximation"
-            )
+        return zeros(self)
 
     def to_frd(self, omega: Any):
-        """Exact frequency response as a ``control.FrequencyResponseData`` (python-control's
-        ``bode_plot``, ``nyquist_plot`` and ``margin`` then work on exact data).
+        """Exact frequency response as a ``control.FrequencyResponseData`` (:mod:`.interop`).
 
         Examples
         --------
@@ -362,18 +342,9 @@ class DelayLTI:
         >>> bool(np.isclose(abs(frd.eval(20.0)), 1.0))
         True
         """
-        import control
+        from .interop import to_frd
 
-        w = np.atleast_1d(np.asarray(omega, dtype=float)).reshape(-1)
-        if w.size == 0 or not np.all(np.isfinite(w)) or np.any(w < 0):
-            raise InvalidParameterError("omega", omega, "frequencies must be finite and >= 0")
-        data = np.asarray(self.frequency_response(w)).reshape(self.noutputs, self.ninputs, w.size)
-        names = {}
-        if self.input_names:
-            names["inputs"] = list(self.input_names)
-        if self.output_names:
-            names["outputs"] = list(self.output_names)
-        return control.frd(data, w, **names)
+        return to_frd(self, omega)
 
     # ------------------------------------------------------------------ Padé
     def pade(self, order: int | Any = 2):
