@@ -105,3 +105,11 @@ def test_to_frd_holds_the_exact_response():
 def test_namespace_does_not_leak_imported_names():
     assert not hasattr(sp, "PackageNotFoundError")
     assert not hasattr(sp, "version")
+
+
+def test_signal_names_survive_the_round_trip_through_python_control():
+    named = sp.tf([2.0], [1.0, 4.0]).with_names(["r"], ["y"])
+    back = sp.ss(named.to_control())
+    assert back.input_names == ("r",) and back.output_names == ("y",)
+    assert sp.tf(control.tf([1.0], [1.0, 1.0])).input_names is None   # defaults u[0], y[0]
+    assert sp.tf(named.to_tf()).output_names == ("y",)

@@ -236,21 +236,34 @@ def from_control(sys: Any) -> DelayLTI:
     if isinstance(sys, control.StateSpace):
         return _rational(
             np.asarray(sys.A, float), np.asarray(sys.B, float), np.asarray(sys.C, float),
-            np.asarray(sys.D, float),
+            np.asarray(sys.D, float), *_labels(sys),
         )
     if isinstance(sys, control.TransferFunction):
         nums, dens = sys.num, sys.den
         rows = [[_siso_tf(np.asarray(nums[i][j], float), np.asarray(dens[i][j], float))
                  for j in range(sys.ninputs)] for i in range(sys.noutputs)]
         if sys.ninputs == 1 and sys.noutputs == 1:
-            return rows[0][0]
-        from .algebra import hstack, vstack
+            out = rows[0][0]
+        else:
+            from .algebra import hstack, vstack
 
-        return vstack([hstack(r) for r in rows])
+            out = vstack([hstack(r) for r in rows])
+        return out.with_names(*_labels(sys))
     raise InvalidSystemError(
         f"expected a smithpred DelayLTI, a python-control StateSpace/TransferFunction or a "
         f"number/matrix; got {type(sys).__name__}"
     )
+
+
+def _labels(sys: Any) -> tuple[tuple[str, ...] | None, tuple[str, ...] | None]:
+    """python-control's signal labels, unless they are its defaults ``u[i]``/``y[i]``."""
+    def named(labels: Any, stem: str) -> tuple[str, ...] | None:
+        labels = tuple(labels or ())
+        default = tuple(f"{stem}[{i}]" for i in range(len(labels)))
+        return None if not labels or labels == default else labels
+
+    return (named(getattr(sys, "input_labels", None), "u"),
+            named(getattr(sys, "output_labels", None), "y"))
 
 
 def as_delay_lti(x: Any) -> DelayLTI:

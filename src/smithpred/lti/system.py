@@ -183,7 +183,8 @@ class DelayLTI:
         return control.ss(self.A, b, c, d)
 
     def to_control(self):
-        """The system as a ``control.StateSpace``; only for rational systems.
+        """The system as a ``control.StateSpace`` with the signal names; only for rational
+        systems.
 
         Raises
         ------
@@ -197,7 +198,12 @@ class DelayLTI:
             )
         import control
 
-        return control.ss(self.A, self.B1, self.C1, self.D11)
+        names = {}
+        if self.input_names:
+            names["inputs"] = list(self.input_names)
+        if self.output_names:
+            names["outputs"] = list(self.output_names)
+        return control.ss(self.A, self.B1, self.C1, self.D11, **names)
 
     def to_tf(self):
         """The system as a ``control.TransferFunction`` (rational systems only)."""
