@@ -20,6 +20,7 @@ __all__ = [
     "WorkLimitError",
     "ModellingAssumptionWarning",
     "PoorFitWarning",
+    "PerformanceWarning",
 ]
 
 
@@ -113,3 +114,7 @@ class ModellingAssumptionWarning(UserWarning):
 
 class PoorFitWarning(UserWarning):
     """An identification returned a model flagged as poor (see ``Identification.notes``)."""
+
+
+class PerformanceWarning(UserWarning):
+    """A slower code path is used (e.g. the numpy simulator when numba cannot be imported)."""

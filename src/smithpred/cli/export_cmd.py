@@ -16,7 +16,14 @@ from pathlib import Path
 from typing import Any
 
 from .analysis_output import margins_json
-from .armfile import add_file_argument, check_out, load_setup, number_json, prepare_out, print_json
+from .armfile import (
+    add_file_argument,
+    check_out,
+    load_setup,
+    number_json,
+    print_json,
+    staged_out,
+)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -98,10 +105,11 @@ def run(args: argparse.Namespace) -> int:
               f" rad/s is below the fastest mode of the inverse filter "
               f"({v.fastest_inverse_mode:.4g} rad/s): it aliases; use a smaller Ts",
               file=sys.stderr)
-    out = prepare_out(args.out)
-    export = export_c(dc, out, precision=args.precision, plant=setup.true_plant)
-    s = summary(v, dc, export, args.precision)
-    (out / "verification.json").write_text(json.dumps(s, indent=2) + "\n", encoding="utf-8")
+    out = args.out
+    with staged_out(out) as tmp:
+        export = export_c(dc, tmp, precision=args.precision, plant=setup.true_plant)
+        s = summary(v, dc, export, args.precision)
+        (tmp / "verification.json").write_text(json.dumps(s, indent=2) + "\n", encoding="utf-8")
     if args.json:
         print_json(s)
     else:

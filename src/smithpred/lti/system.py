@@ -21,6 +21,7 @@ A rational system is a DelayLTI with no delays.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -182,7 +183,8 @@ class DelayLTI:
         return control.ss(self.A, b, c, d)
 
     def to_control(self):
-        """The system as a ``control.StateSpace``; only for rational systems.
+        """The system as a ``control.StateSpace`` with the signal names; only for rational
+        systems.
 
         Raises
         ------
@@ -196,7 +198,12 @@ class DelayLTI:
             )
         import control
 
-        return control.ss(self.A, self.B1, self.C1, self.D11)
+        names = {}
+        if self.input_names:
+            names["inputs"] = list(self.input_names)
+        if self.output_names:
+            names["outputs"] = list(self.output_names)
+        return control.ss(self.A, self.B1, self.C1, self.D11, **names)
 
     def to_tf(self):
         """The system as a ``control.TransferFunction`` (rational systems only)."""
@@ -255,10 +262,10 @@ class DelayLTI:
                 name, raw, "must not contain a pole of the system (s I - A or the delay loop "
                 "is singular there)"
             ) from None
-        if not np.all(np.isfinite(g)):
+        if np.any(np.isnan(g)):
             raise InvalidParameterError(
-                name, raw, "gives a non-finite response (a point at or too near a pole, or "
-                "e^(-s tau) overflowing far in the left half-plane)"
+                name, raw, "gives an undefined response (e^(-s tau) overflowing far in the "
+                "left half-plane, or a point too near a pole to resolve)"
             )
         if self.is_siso:
             out = g[:, 0, 0]
@@ -284,7 +291,27 @@ class DelayLTI:
     __call__ = evaluate
 
     def _evaluate(self, pts: np.ndarray) -> np.ndarray:
-        """Transfer matrix at each point: array ``(len(pts), ny, nu)``."""
+        """Transfer matrix at each point: array ``(len(pts), ny, nu)``; at a pole of the rational
+        part its limit, or ``inf`` where it diverges (:mod:`.evaluation`)."""
+        from .evaluation import limit_values, near_eigenvalues
+
+        eig = self._eigenvalues
+        near = near_eigenvalues(eig, pts)
+        out = np.empty((pts.size, self.noutputs, self.ninputs), dtype=complex)
+        try:
+            out[~near] = self._evaluate_direct(pts[~near])
+        except np.linalg.LinAlgError:  # a characteristic root of the delay closure at a point
+            for i in np.flatnonzero(~near):
+                try:
+                    out[i] = self._evaluate_direct(pts[i:i + 1])[0]
+                except np.linalg.LinAlgError:
+                    near[i] = True
+        for i in np.flatnonzero(near):
+            out[i] = limit_values(self, eig, complex(pts[i]))
+        return out
+
+    def _evaluate_direct(self, pts: np.ndarray) -> np.ndarray:
+        """The LFT formula at points that are not poles of the rational part."""
         n, nu, ny, nw = self.nstates, self.ninputs, self.noutputs, self.ndelays
         b = np.hstack([self.B1, self.B2])
         c = np.vstack([self.C1, self.C2])
@@ -301,14 +328,53 @@ class DelayLTI:
         lhs = np.eye(nw) - p22 * delta[:, None, :]
         return p11 + (p12 * delta[:, None, :]) @ np.linalg.solve(lhs, p21)
 
+    @cached_property
+    def _eigenvalues(self) -> np.ndarray:
+        return self.poles_rational()
+
     def poles_rational(self) -> np.ndarray:
         """Eigenvalues of ``A`` (the rational part's poles, not the loop's characteristic roots)."""
         return np.linalg.eigvals(self.A) if self.nstates else np.zeros(0, dtype=complex)
 
     def dcgain(self) -> np.ndarray | float:
-        """Gain at s = 0 (real part); a pole at 0 makes the rational solve fail."""
+        """Gain at s = 0 (real part): the limit ``G(0)``, ``inf`` where an entry diverges.
+
+        Examples
+        --------
+        >>> import smithpred as sp
+        >>> G = sp.tf([20], [1, 0]) * sp.delay(0.2)
+        >>> G.dcgain(), round(sp.feedback(G).dcgain(), 12)
+        (inf, 1.0)
+        """
         g = self.evaluate(0.0)
         return float(np.real(g)) if self.is_siso else np.real(g)
+
+    def poles(self) -> np.ndarray:
+        """Poles of a rational system (eigenvalues of ``A``); a typed error pointing to
+        :func:`smithpred.rightmost_roots` for a system with delays (:mod:`.interop`)."""
+        from .interop import poles
+
+        return poles(self)
+
+    def zeros(self) -> np.ndarray:
+        """Invariant zeros of a rational system; a typed error for a system with delays."""
+        from .interop import zeros
+
+        return zeros(self)
+
+    def to_frd(self, omega: Any):
+        """Exact frequency response as a ``control.FrequencyResponseData`` (:mod:`.interop`).
+
+        Examples
+        --------
+        >>> import numpy as np, smithpred as sp
+        >>> frd = (sp.tf([20], [1, 0]) * sp.delay(0.2)).to_frd([1.0, 20.0, 100.0])
+        >>> bool(np.isclose(abs(frd.eval(20.0)), 1.0))
+        True
+        """
+        from .interop import to_frd
+
+        return to_frd(self, omega)
 
     # ------------------------------------------------------------------ Padé
     def pade(self, order: int | Any = 2, *, limits: Limits | None = None):
@@ -423,18 +489,19 @@ class DelayLTI:
         return result
 
     def __repr__(self) -> str:
-        return (
-            f"DelayLTI(noutputs={self.noutputs}, ninputs={self.ninputs}, nstates={self.nstates}, "
-            f"delays={list(self.delays)})"
-        )
+        from .display import system_repr
+
+        return system_repr(self)
 
     def __str__(self) -> str:
-        lines = [repr(self)]
-        if self.input_names:
-            lines.append(f"  inputs:  {', '.join(self.input_names)}")
-        if self.output_names:
-            lines.append(f"  outputs: {', '.join(self.output_names)}")
-        return "\n".join(lines)
+        from .display import system_str
+
+        return system_str(self)
+
+    def _repr_latex_(self) -> str | None:
+        from .display import system_latex
+
+        return system_latex(self)
 
     @classmethod
     def from_control(cls, sys: Any) -> DelayLTI:

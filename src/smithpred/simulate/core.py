@@ -13,15 +13,22 @@ LFT form and :mod:`smithpred.simulate._discretise` for the numerics.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import lru_cache
 from math import ceil
 from typing import Any, Literal
 
 import numpy as np
 
 from .._checks import positive as _check_positive
-from ..errors import DimensionMismatchError, InvalidParameterError, UnsupportedOperationError
+from ..errors import (
+    DimensionMismatchError,
+    InvalidParameterError,
+    PerformanceWarning,
+    UnsupportedOperationError,
+)
 from ..limits import DEFAULT_LIMITS, Limits, check_memory, check_work
 from ..lti import DelayLTI, as_delay_lti
 from . import _kernel
@@ -62,6 +69,42 @@ class TimeResponse:
     internal_step: float
     output_names: tuple[str, ...] | None = None
     input_names: tuple[str, ...] | None = None
+
+    def __repr__(self) -> str:
+        from .._summary import compact_repr
+
+        return compact_repr(self)
+
+    def plot(self, units: Any = None, inputs: bool = False, axes: Any = None,
+             label: str | None = None):
+        """One panel per output, labelled with its name and unit; returns the matplotlib Figure
+        (see :func:`smithpred.simulate.plot.plot_time_response`).
+
+        Examples
+        --------
+        >>> import matplotlib
+        >>> matplotlib.use("Agg")
+        >>> import numpy as np, smithpred as sp
+        >>> r = sp.step_response(sp.tf([1.0], [1.0, 1.0]), np.linspace(0, 5, 51))
+        >>> r.plot(units={"y": "m"}).axes[0].get_ylabel()
+        'y [m]'
+        """
+        from .plot import plot_time_response
+
+        return plot_time_response(self, units=units, inputs=inputs, axes=axes, label=label)
+
+    def to_csv(self, path: Any):
+        """Write ``t``, the outputs and the inputs as CSV columns (:mod:`.export`); returns the
+        path."""
+        from .export import to_csv
+
+        return to_csv(self, path)
+
+    def to_pandas(self):
+        """The response as a ``pandas.DataFrame`` indexed by ``t`` (needs pandas)."""
+        from .export import to_pandas
+
+        return to_pandas(self)
 
     def output(self, key: int | str) -> np.ndarray:
         """One output row by index or by name (``resp.output("u")``)."""
@@ -224,15 +267,27 @@ def _call_input(u: Callable, times: np.ndarray, nu: int) -> np.ndarray:
     return vals
 
 
+@lru_cache(maxsize=1)
+def _warn_numpy_fallback() -> None:
+    """Warn once per process that the plain-numpy engine is used."""
+    warnings.warn(
+        "numba cannot be imported: simulating with the plain-numpy engine, about 270x slower "
+        "(numba is a dependency of smithpred: pip install numba)", PerformanceWarning,
+        stacklevel=4,
+    )
+
+
 def _engine(engine: Any):
     if engine == "auto":
+        if not _kernel.HAVE_NUMBA:
+            _warn_numpy_fallback()
         return _kernel.run
     if engine == "numpy":
         return _kernel.run_python
     if engine == "numba":
         if not _kernel.HAVE_NUMBA:
             raise UnsupportedOperationError(
-                "engine='numba' needs the optional 'fast' extra (pip install smithpred[fast])"
+                "engine='numba': numba cannot be imported (pip install numba)"
             )
         return _kernel.run
     raise InvalidParameterError("engine", engine, "must be 'auto', 'numba' or 'numpy'")
@@ -284,7 +339,9 @@ def simulate(sys: Any, t: Any, u: Any = None, *, tol: float = DEFAULT_TOL,
     max_step : float, optional
         Upper bound of the internal step (s).
     engine : {"auto", "numba", "numpy"}
-        The stepping loop: compiled with numba (when installed) or plain numpy; same results.
+        The stepping loop: compiled with numba (the default; "auto" falls back to numpy with a
+        one-time :class:`~smithpred.errors.PerformanceWarning` where numba cannot be imported)
+        or plain numpy; same results.
     limits : smithpred.Limits, optional
         Bounds on the number of internal steps and on memory (default ``smithpred.Limits()``).
 
