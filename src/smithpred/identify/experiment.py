@@ -7,8 +7,11 @@ Multisine
 excited lines; they keep the crest factor near √2 rather than the √(2L) of equal phases) and
 the ``seed`` rotating the whole phase pattern. The record holds an integer number ``M`` of
 periods ``T = N·Ts`` (the largest ``M`` with ``2π/T ≤ ω_min``), so the fundamental is
-``ω_f = 2π/T`` and the excited lines are the harmonics ``k ω_f`` in ``[ω_min, ω_max]``
-(``ω_max`` below the Nyquist frequency ``π/Ts``). Each line has amplitude ``A·√(2/L)``, so the
+``ω_f = 2π/T ≤ ω_min`` and the excited lines are the harmonics ``k ω_f`` in
+``[ω_min, ω_max]`` — the band at the resolution ``ω_f`` (``ω_max`` below the Nyquist frequency
+``π/Ts``). The lowest line lies between ``ω_min`` and ``ω_min + ω_f``: the output power of an
+integrating plant is dominated by it, so ``ω_min`` sets the signal-to-noise ratio near the modes
+as much as the amplitude does. Each line has amplitude ``A·√(2/L)``, so the
 RMS value of ``u`` is ``A`` (``amplitude``).
 
 Nonparametric estimate
@@ -135,7 +138,8 @@ def multisine(omega_min: float, omega_max: float, duration: float, Ts: float, *,
     Parameters
     ----------
     omega_min, omega_max : float
-        Band of excited frequencies (rad/s), ``0 < omega_min < omega_max < π/Ts``.
+        Band of the excited lines (rad/s), ``0 < omega_min < omega_max < π/Ts``; their spacing
+        (the fundamental) is at most ``omega_min``.
     duration : float
         Record length (s); holds at least one period ``2π/omega_min``.
     Ts : float
