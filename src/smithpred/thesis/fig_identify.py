@@ -53,7 +53,7 @@ def build(ctx: ThesisContext) -> Item:
     d = design.constant_sinusoid_rejection(**DESIGN_PARAMETERS["2.3.3"], Td_hat=est.Td)
     cv = design.SmithPredictor(d, K_hat=est.K, modes_hat=est, eps=EPS)
     on_true = analysis.margins(analysis.loop_gain(arm, cv))
-    nominal = ctx.margins["2.3.3"]
+    nominal = analysis.margins(ctx.loop_gains["2.3.3"])
     w = frd.omega
     T0 = analysis.complementary_sensitivity(est, cv).frequency_response(w)
     Wm = np.abs(fit.uncertainty_weight(1j * w))
