@@ -122,26 +122,39 @@ class _Problem:
         self.wl = w * np.abs(H)
 
     def log_residual(self, x: np.ndarray) -> np.ndarray:
-        lp, _ = self.model.log_response(x, self.s)
-        d = lp - self.logH
-        d = d.real + 1j * (np.mod(d.imag + np.pi, 2 * np.pi) - np.pi)
-        e = self.wl * d
-        return np.r_[e.real, e.imag]
+        with np.errstate(all="ignore"):
+            lp, _ = self.model.log_response(x, self.s)
+            d = lp - self.logH
+            d = d.real + 1j * (np.mod(d.imag + np.pi, 2 * np.pi) - np.pi)
+            e = self.wl * d
+        return _finite(np.r_[e.real, e.imag])
 
     def log_jacobian(self, x: np.ndarray) -> np.ndarray:
-        _, J = self.model.log_response(x, self.s)
-        J = self.wl[:, None] * J
-        return np.r_[J.real, J.imag]
+        with np.errstate(all="ignore"):
+            _, J = self.model.log_response(x, self.s)
+            J = self.wl[:, None] * J
+        return _finite_jacobian(np.r_[J.real, J.imag])
 
     def residual(self, x: np.ndarray) -> np.ndarray:
-        lp, _ = self.model.log_response(x, self.s)
-        e = self.w * (np.exp(lp) - self.H)
-        return np.r_[e.real, e.imag]
+        with np.errstate(all="ignore"):
+            lp, _ = self.model.log_response(x, self.s)
+            e = self.w * (np.exp(lp) - self.H)
+        return _finite(np.r_[e.real, e.imag])
 
     def jacobian(self, x: np.ndarray) -> np.ndarray:
-        lp, J = self.model.log_response(x, self.s)
-        J = (self.w * np.exp(lp))[:, None] * J
-        return np.r_[J.real, J.imag]
+        with np.errstate(all="ignore"):
+            lp, J = self.model.log_response(x, self.s)
+            J = (self.w * np.exp(lp))[:, None] * J
+        return _finite_jacobian(np.r_[J.real, J.imag])
+
+
+def _finite(r: np.ndarray) -> np.ndarray:
+    """A residual with overflowed entries (trial points far outside the data) made huge."""
+    return r if np.all(np.isfinite(r)) else np.full(r.size, 1e150)
+
+
+def _finite_jacobian(J: np.ndarray) -> np.ndarray:
+    return J if np.all(np.isfinite(J)) else np.nan_to_num(J, nan=0.0, posinf=0.0, neginf=0.0)
 
 
 def _perturb(model: ArmModel, x0: np.ndarray, rng: np.random.Generator) -> np.ndarray:
@@ -187,21 +200,21 @@ def fit_lines(model: ArmModel, omega: np.ndarray, H: np.ndarray, w: np.ndarray, 
 
 
 def at_bounds(model: ArmModel, x: np.ndarray) -> list[str]:
-    """Names of the parameters the optimum puts on a bound of the parametrisation."""
+    """What the optimum puts on a bound of the parametrisation (names of the parameters)."""
     n = model.n_modes
     lo, hi = model.bounds()
     chain = ["omega0"] + [f"omega{'_tilde' if j % 2 == 0 else ''}{j // 2 + 1}"
                           for j in range(2 * n)]
-    zetas = ["zeta0"] + [f"zeta{'_tilde' if j % 2 == 0 else ''}{j // 2 + 1}"
-                         for j in range(2 * n)]
-    out = ["Td"] if x[1] <= 0 else []
-    for j in range(2 * n):
-        if x[3 + j] <= 1e-7:
-            out.append(f"{chain[j + 1]} = {chain[j]}")
-    for j, name in enumerate(zetas):
-        v = x[3 + 2 * n + j]
-        if v <= lo[3 + 2 * n + j] * (1 + 1e-6) or v >= hi[3 + 2 * n + j] * (1 - 1e-6):
-            out.append(name)
+    labels = ["K", "Td", "omega0"]
+    labels += [f"{chain[j + 1]} = {chain[j]}" for j in range(2 * n)]
+    labels += [c.replace("omega", "zeta") for c in chain]
+    out = []
+    for j, label in enumerate(labels):
+        tol = 1e-7 * max(1.0, abs(lo[j]) if np.isfinite(lo[j]) else 1.0)
+        if np.isfinite(lo[j]) and x[j] <= lo[j] + tol:
+            out.append(label)
+        elif np.isfinite(hi[j]) and x[j] >= hi[j] - 1e-7 * max(1.0, abs(hi[j])):
+            out.append(label.split(" = ")[0] + " (upper bound)" if " = " in label else label)
     return out
 
 
@@ -300,8 +313,8 @@ def identify_frequency_response(omega: Any, response: Any, *, n_modes: int, weig
     >>> fit.quality
     'good'
     """
-    model = ArmModel(_modes(n_modes))
-    w_lines, H = _lines(omega, response, model)
+    w_lines, H = _lines(omega, response, ArmModel(_modes(n_modes)))
+    model = ArmModel.for_band(_modes(n_modes), w_lines)
     lim = DEFAULT_LIMITS if limits is None else limits
     check_work("omega", f"{w_lines.size} points", w_lines.size, lim.max_grid_points,
                "frequency points")
@@ -312,7 +325,7 @@ def identify_frequency_response(omega: Any, response: Any, *, n_modes: int, weig
     r = prob.residual(x)
     lp, _ = model.log_response(x, 1j * w_lines)
     P = np.exp(lp)
-    Jp = (wt * P)[:, None] * model.physical_jacobian(x, 1j * w_lines)
+    Jp = (prob.w * P)[:, None] * model.physical_jacobian(x, 1j * w_lines)
     Jp = np.r_[Jp.real, Jp.imag]
     fit = 100.0 * (1.0 - float(np.linalg.norm(wt * (H - P)) / np.linalg.norm(wt * H)))
     return finish(model, x, ok, Jp, prob.jacobian(x), r, H - P, fit, w_lines, H, wt,

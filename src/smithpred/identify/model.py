@@ -11,11 +11,12 @@ pairs, evaluated in closed form (no Padé). Its logarithm is a sum of simple ter
 with ``D0 = s² + 2ζ0ω0 s + ω0²``, ``N_k = s² + 2ζ̃kω̃k s + ω̃k²``, ``D_k = s² + 2ζkωk s + ωk²``,
 so its derivatives are exact and cheap (``∂ log P/∂Td = −s``, ``∂ log P/∂ζ0 = −2ω0 s/D0``, ...).
 
-Free variables of the optimiser (``x``): ``log K``, ``Td ≥ 0``, ``log ω0``, then increments
-``log(ω̃1/ω0), log(ω1/ω̃1), log(ω̃2/ω1), ...`` bounded below by 0, and the dampings bounded to
-(10⁻⁴, 0.999). The frequencies therefore interlace, ``ω0 < ω̃1 < ω1 < ω̃2 < ω2 < ...`` — the
-ordering of (2.2) and the pole/zero interlacing of a collocated flexible joint — which also
-removes the label switching of modes between starts.
+Free variables of the optimiser (``x``): ``log K`` (in [−60, 60]), ``Td ≥ 0``, ``log ω0``
+(within a decade of the measured band), then increments ``log(ω̃1/ω0), log(ω1/ω̃1),
+log(ω̃2/ω1), ...`` bounded below by 0 (and above by the log-width of that widened band), and
+the dampings bounded to (10⁻⁴, 0.999). The frequencies therefore interlace,
+``ω0 < ω̃1 < ω1 < ω̃2 < ω2 < ...`` — the ordering of (2.2) and the pole/zero interlacing of a
+collocated flexible joint — which also removes the label switching of modes between starts.
 
 Starting values (:func:`candidates`): with ``G = jω·H`` (the integrator removed), ``K`` is the
 median of ``|G|`` over the low-frequency lines (below the first 25 % departure of the
@@ -51,6 +52,13 @@ class ArmModel:
     """The arm with ``n_modes`` flexible pairs as a function of the optimiser's variables."""
 
     n_modes: int
+    omega_lo: float = 0.0
+    omega_hi: float = np.inf
+
+    @classmethod
+    def for_band(cls, n_modes: int, omega: np.ndarray) -> ArmModel:
+        """The model for data on ``omega``: frequencies kept within a decade of the band."""
+        return cls(n_modes, float(omega[0]) / 10, float(omega[-1]) * 10)
 
     @property
     def size(self) -> int:
@@ -67,8 +75,11 @@ class ArmModel:
     # -------------------------------------------------------------- x <-> physical
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
         n = self.n_modes
-        lo = np.r_[-np.inf, 0.0, -np.inf, np.zeros(2 * n), np.full(1 + 2 * n, _ZMIN)]
-        hi = np.r_[np.inf, np.inf, np.inf, np.full(2 * n, np.inf), np.full(1 + 2 * n, _ZMAX)]
+        wlo = np.log(self.omega_lo) if self.omega_lo > 0 else -np.inf
+        whi = np.log(self.omega_hi)
+        span = whi - wlo
+        lo = np.r_[-60.0, 0.0, wlo, np.zeros(2 * n), np.full(1 + 2 * n, _ZMIN)]
+        hi = np.r_[60.0, np.inf, whi, np.full(2 * n, span), np.full(1 + 2 * n, _ZMAX)]
         return lo, hi
 
     def split(self, x: np.ndarray) -> tuple[float, float, np.ndarray, np.ndarray]:

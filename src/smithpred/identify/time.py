@@ -24,7 +24,7 @@ are then approximate.
 
 Route: a nonparametric estimate first (:func:`.experiment.frequency_response_from_data`,
 periodic when ``periods`` is given, Welch otherwise) on the lines it estimates to better than
-half their size (``|Ĝ| ≥ 2 std``), in closed loop turned into the plant's
+a fifth of their size (``|Ĝ| ≥ 5 std``), in closed loop turned into the plant's
 ``P = T/(C_r H − C_f T)`` from the measured ``T = y/r`` and the known reference and feedback
 paths ``C_r``, ``C_f``; the frequency fit of :mod:`.frequency` on it gives the starting point;
 then ``scipy.optimize.least_squares`` refines θ on the output error (finite-difference
@@ -71,7 +71,7 @@ def _plant_lines(frd: Any, loop: tuple[Any, Any] | None) -> tuple[np.ndarray, np
                                                                    np.ndarray]:
     """Lines, plant response and weights of the starting fit (closed loop: P from T)."""
     w, G, std = frd.omega, frd.response, frd.std
-    ok = np.isfinite(std) & (std > 0) & (np.abs(G) >= 2.0 * std)
+    ok = np.isfinite(std) & (std > 0) & (np.abs(G) >= 5.0 * std)
     w, G, std = w[ok], G[ok], std[ok]
     if loop is None:
         return w, G, 1.0 / std
@@ -141,7 +141,7 @@ def identify_time_response(t: Any, u: Any, y: Any, *, n_modes: int, loop: Any = 
     """
     from scipy.optimize import least_squares
 
-    model = ArmModel(_modes(n_modes))
+    n = _modes(n_modes)
     tt, _, uu, yy = _signals(t, u, y)
     lp = _loop(loop)
     n_starts = _starts(starts)
@@ -150,11 +150,12 @@ def identify_time_response(t: Any, u: Any, y: Any, *, n_modes: int, loop: Any = 
                "use a shorter record")
     frd = frequency_response_from_data(tt, uu, yy, periods=periods)
     omega, Pl, wl = _plant_lines(frd, lp)
+    model = ArmModel(n) if omega.size == 0 else ArmModel.for_band(n, omega)
     if omega.size < 2 * model.size:
         raise InvalidParameterError(
             "u", f"{omega.size} coherent frequency lines",
             f"too little excitation: n_modes = {model.n_modes} needs at least {2 * model.size} "
-            "lines estimated to better than half their size (excite a wider band, longer or "
+            "lines estimated to better than a fifth of their size (excite a wider band, longer or "
             "stronger)")
     x0, _ = fit_lines(model, omega, Pl, wl, int(seed), n_starts)
     t0 = tt - tt[0]
@@ -178,7 +179,7 @@ def identify_time_response(t: Any, u: Any, y: Any, *, n_modes: int, loop: Any = 
 
     lo, hi = model.bounds()
     sol = least_squares(residual, x0, bounds=(lo, hi), method="trf", x_scale="jac",
-                        diff_step=1e-6, max_nfev=30 * model.size)
+                        diff_step=1e-4, max_nfev=30 * model.size)
     x = sol.x
     r = sol.fun
     J_x = sol.jac
