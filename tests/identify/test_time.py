@@ -22,7 +22,7 @@ def _check_goals(fit: sp.Identification) -> None:
 
 
 def test_open_loop_record_with_offset_and_drift():
-    ms = sp.multisine(5.0, 250.0, 30.0, TS)
+    ms = sp.multisine(5.0, 250.0, 15.0, TS)          # a short record keeps the test fast
     y = np.asarray(sp.simulate(ARM.transfer_function(), ms.t, ms.u).y)
     y = noisy(y, seed=4) + 2.0 + 0.3 * ms.t          # initial velocity and a torque offset
     fit = sp.identify_time_response(ms.t, ms.u, y, n_modes=1, periods=ms.periods, starts=2)
@@ -39,7 +39,7 @@ def test_closed_loop_record_with_the_known_smith_predictor():
     d = sp.design.constant_sinusoid_rejection(a=1.0, e=2.0, f=3.0, omega_d=1.5, Td_hat=0.2)
     cv = sp.SmithPredictor(d, K_hat=20.0, modes_hat=ARM)
     H = sp.reference_filter(100.0)   # a filter that leaves the modes excited
-    ms = sp.multisine(5.0, 250.0, 20.0, TS)
+    ms = sp.multisine(5.0, 250.0, 12.0, TS)
     y = np.asarray(sp.simulate(sp.velocity_loop(ARM, cv, H)["y", "r"], ms.t, ms.u).y)
     fit = sp.identify_time_response(ms.t, ms.u, noisy(y, seed=1), n_modes=1, loop=(cv, H),
                                     periods=ms.periods, starts=2)

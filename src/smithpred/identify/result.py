@@ -21,6 +21,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
+from types import MappingProxyType
 from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
@@ -68,7 +69,8 @@ class Identification:
         Data minus model: complex ``H(jω) − P(jω)`` on the measured lines for a frequency fit,
         ``y − ŷ`` (after the fitted offset and drift) for a time fit.
     fit_percent : float
-        ``100 (1 − ‖w·(data − model)‖/‖w·data‖)`` with the fit's weights ``w`` (NRMSE fit).
+        Frequency fit: ``100 (1 − ‖w·(H − P)‖/‖w·H‖)`` with the fit's weights ``w``; time fit:
+        ``100 (1 − ‖y − ŷ‖/‖y − mean(y)‖)`` (the NRMSE fit).
     noise_scale : float
         ``s``, the residual standard deviation in units of the weights (≈ 1 when the weights
         are the inverse noise standard deviations and the model is right).
@@ -159,4 +161,5 @@ def as_identification(**fields: Any) -> Identification:
     """Build an :class:`Identification`, freezing its arrays."""
     for key in ("covariance", "residuals"):
         fields[key].setflags(write=False)
+    fields["std"] = MappingProxyType(dict(fields["std"]))
     return Identification(**fields)
