@@ -142,3 +142,20 @@ def test_data_the_model_cannot_explain_are_flagged_poor():
     with pytest.warns(PoorFitWarning):
         fit = sp.identify_frequency_response(w, H, n_modes=1, starts=2)
     assert fit.quality == "poor" and fit.notes
+
+
+def test_welch_estimate_with_coherence_weights():
+    """A random (non-periodic) input: Welch H1 estimate, weights from the coherence."""
+    arm = sp.FlexibleArm.thesis()
+    rng = np.random.default_rng(2)
+    t = np.arange(20000) * 0.002
+    u = rng.standard_normal(t.size)
+    y = np.asarray(sp.simulate(arm.transfer_function(), t, u).y)
+    frd = sp.frequency_response_from_data(t, u, y + 0.01 * np.std(y) * rng.standard_normal(
+        y.size))
+    band = (frd.omega > 3) & (frd.omega < 300)
+    fit = sp.identify_frequency_response(frd.omega[band], frd.response[band], n_modes=1,
+                                         coherence=frd.coherence[band], starts=3)
+    got = fit.arm.parameters()
+    for name, value in arm.parameters().items():
+        assert abs(got[name] / value - 1) <= _goal(name), name
