@@ -5,7 +5,6 @@ from __future__ import annotations
 from functools import cache
 
 import numpy as np
-import pytest
 
 import smithpred as sp
 
@@ -38,12 +37,3 @@ def noisy(y: np.ndarray, seed: int, snr_db: float = 20.0) -> np.ndarray:
     sigma = np.sqrt(np.mean(y**2)) / 10 ** (snr_db / 20)
     return y + sigma * rng.standard_normal(y.size)
 
-
-@pytest.fixture(scope="package")
-def one_mode_record():
-    return clean_record(1)
-
-
-@pytest.fixture(scope="package")
-def two_mode_record():
-    return clean_record(2)

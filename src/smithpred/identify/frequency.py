@@ -169,20 +169,16 @@ def _perturb(model: ArmModel, x0: np.ndarray, rng: np.random.Generator) -> np.nd
 
 
 def fit_lines(model: ArmModel, omega: np.ndarray, H: np.ndarray, w: np.ndarray, seed: int,
-              starts: int, x_first: np.ndarray | None = None) -> tuple[np.ndarray, bool]:
+              starts: int) -> tuple[np.ndarray, bool]:
     """Best variables over the starts (module docstring) and whether that run converged."""
     from scipy.optimize import least_squares
 
     prob = _Problem(model, omega, H, w)
     lo, hi = model.bounds()
     rng = np.random.default_rng(seed)
-    if x_first is None:
-        cands = candidates(model, omega, H, w * np.abs(H))
-        with np.errstate(all="ignore"):
-            costs = np.array([np.sum(prob.log_residual(c) ** 2) for c in cands])
-        cands = cands[np.argsort(np.where(np.isfinite(costs), costs, np.inf))][:starts]
-    else:
-        cands = np.asarray(x_first, dtype=float)[None, :]
+    cands = candidates(model, omega, H, w * np.abs(H))
+    costs = np.array([np.sum(prob.log_residual(c) ** 2) for c in cands])
+    cands = cands[np.argsort(costs)][:starts]
     x0 = cands[0]
     best: tuple[float, np.ndarray, bool] | None = None
     for i in range(starts):
