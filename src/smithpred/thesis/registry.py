@@ -41,6 +41,7 @@ ENTRY_MODULES: tuple[str, ...] = (
     "fig_load_step",
     "fig_load_sine",
     "fig_digital",
+    "fig_identify",
 )
 
 
