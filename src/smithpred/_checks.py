@@ -51,6 +51,7 @@ __all__ = [
     "complex_number",
     "grid",
     "count",
+    "limits_of",
 ]
 
 
@@ -290,6 +291,15 @@ def grid(name: str, value: Any, *, minimum: float = 0.0, strict: bool = True,
 def count(name: str, size: float, field: str, unit: str, limits: Limits | None = None,
           hint: str = "") -> None:
     """Refuse (:class:`~smithpred.errors.WorkLimitError`) a ``size`` above ``limits.<field>``."""
-    lim = DEFAULT_LIMITS if limits is None else limits
+    lim = limits_of(limits)
     check_work(name, size, size, getattr(lim, field), unit,
                hint + ("; " if hint else "") + f"or raise Limits.{field}")
+
+
+def limits_of(limits: Any) -> Limits:
+    """``limits`` itself, or the defaults for None; anything else is refused."""
+    if limits is None:
+        return DEFAULT_LIMITS
+    if not isinstance(limits, Limits):
+        raise InvalidParameterError("limits", limits, "must be a smithpred.Limits or None")
+    return limits

@@ -24,9 +24,9 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import count, integer, real_number
+from .._checks import complex_array, count, integer, real_array, real_number
 from ..errors import InvalidParameterError, InvalidSystemError, ModellingAssumptionWarning
-from ..limits import Limits
+from ..limits import Limits, check_memory
 from ..plant import FlexibleArm
 
 __all__ = ["PlantFamily", "arm_response", "corners", "monte_carlo", "one_at_a_time"]
@@ -184,12 +184,23 @@ def arm_response(names: tuple[str, ...], values: np.ndarray, s: np.ndarray,
     ``R0 = ω0²/(s² + 2ζ0ω0 s + ω0²) · Π_k (s²/ω̃k² + 2ζ̃k s/ω̃k + 1)/(s²/ωk² + 2ζk s/ωk + 1)``.
     With ``pairwise``, row ``i`` is evaluated at ``s[i]`` only: shape ``(m,)``.
     """
+    if isinstance(names, str) or not isinstance(names, tuple | list) or not all(
+            isinstance(n, str) for n in names):
+        raise InvalidParameterError("names", names, "must be a tuple of parameter names")
+    needed = {"K", "Td", "omega0", "zeta0"}
+    if not needed <= set(names):
+        raise InvalidParameterError("names", names, f"must include {sorted(needed)}")
+    values = real_array("values", values, shape=(None, len(names)))
+    s = complex_array("s", s, ndim=1)
+    if pairwise and s.size != values.shape[0]:
+        raise InvalidParameterError("s", s, f"pairwise: needs one point per row of values "
+                                    f"({values.shape[0]})")
+    check_memory("s", f"{s.size} points", 64.0 * s.size * (1 if pairwise else values.shape[0]))
     if pairwise:
         col = {name: values[:, j] for j, name in enumerate(names)}
-        s = np.asarray(s, dtype=complex)
     else:
         col = {name: values[:, j][:, None] for j, name in enumerate(names)}
-        s = np.asarray(s, dtype=complex)[None, :]
+        s = s[None, :]
     s2 = s * s
     w0, z0 = col["omega0"], col["zeta0"]
     num = (col["K"] * w0 * w0) * np.exp(-col["Td"] * s)

@@ -14,9 +14,9 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import MAX_PHYSICAL, grid, positive
+from .._checks import MAX_PHYSICAL, grid, limits_of, positive
 from ..errors import DimensionMismatchError, InvalidParameterError
-from ..limits import DEFAULT_LIMITS, Limits, check_work
+from ..limits import Limits, check_work
 from ..lti import DelayLTI, as_delay_lti
 from .contour import Piece, sample_path
 
@@ -109,7 +109,7 @@ def loop_frequency_grid(G: Any, omega_min: float | None = None,
     max_step = 0.5 / float(np.sum(sys.tau)) if sys.ndelays else np.inf
     check_work("omega_max" if omega_max is not None else "the loop's frequency range",
                f"{hi:.3g} rad/s", (hi - lo) / max_step + 40 * np.log10(hi / lo),
-               (DEFAULT_LIMITS if limits is None else limits).max_grid_points, "grid points",
+               limits_of(limits).max_grid_points, "grid points",
                "lower omega_max (the grid resolves the delays' phase)")
 
     def func(s: np.ndarray) -> np.ndarray:

@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import integer
+from .._checks import integer, limits_of
 from ..errors import IllConditionedError
 from ..limits import Limits, check_memory
 from ..lti import DelayLTI, as_delay_lti
@@ -150,7 +150,7 @@ def rightmost_roots(closed_loop: Any, n: int = 6, degree: int = 48,
     degree = integer("degree", degree, minimum=4)
     sys = as_delay_lti(closed_loop)
     size = sys.nstates + sys.ndelays * 4 * degree  # the degree may be doubled twice
-    check_memory("degree", degree, 32.0 * size * size, limits, "lower the degree")
+    check_memory("degree", degree, 32.0 * size * size, limits_of(limits), "lower the degree")
     form = retarded_form(sys)
     if sys.nstates == 0:
         return np.zeros(0, dtype=complex)

@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import count, grid
+from .._checks import count, grid, limits_of
 from ..errors import InvalidSystemError
 from ..limits import Limits, check_memory
 from ..lti import DelayLTI, feedback, series
@@ -181,7 +181,7 @@ def robust_stability(controller: Any, nominal: Any, family: Any, omega: Any = No
     w = np.geomspace(1e-2, 1e4, 800) if omega is None else grid("omega", omega, limits=limits)
     count("family", len(fam), "max_family_size", "plants", limits, "use a smaller family")
     check_memory("omega", f"{w.size} frequencies x {len(fam)} plants",
-                 64.0 * w.size * len(fam) * (2 if curves else 1), limits,
+                 64.0 * w.size * len(fam) * (2 if curves else 1), limits_of(limits),
                  "use fewer frequencies or plants, or curves=False")
     cfb = feedback_path(controller)
     T0 = complementary_sensitivity(nominal, controller).frequency_response(w)

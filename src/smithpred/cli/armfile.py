@@ -150,8 +150,10 @@ def check_out(path: Path, command: str) -> str | None:
     ancestor = ancestor if ancestor.exists() else Path.cwd()
     if not ancestor.is_dir():
         return f"{head}: {ancestor} is not a directory"
-    if not os.access(ancestor, os.W_OK | os.X_OK):
-        return f"{head}: {ancestor} is not writable"
+    try:  # the one sure test: make (and remove) a folder where the outputs will be staged
+        Path(tempfile.mkdtemp(prefix=".smithpred-", dir=ancestor)).rmdir()
+    except OSError as exc:
+        return f"{head}: cannot write in {ancestor} ({exc.strerror})"
     return None
 
 

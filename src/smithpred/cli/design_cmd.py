@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from ..config.keys import arm_keys
 from .armfile import (
     add_file_argument,
     complex_json,
@@ -64,7 +65,8 @@ def report(setup: Any) -> dict[str, Any]:
     cfg = setup.config
     d = setup.design
     c = setup.controller
-    pade = pade_implementation(c, order=cfg.controller.pade_order)
+    with arm_keys(cfg, "pade"):
+        pade = pade_implementation(c, order=cfg.controller.pade_order)
     residuals = d.verify()
     r0 = cfg.controller.R0_hat
     return {

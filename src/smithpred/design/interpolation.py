@@ -20,10 +20,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from math import factorial
+from typing import Any
 
 import numpy as np
 
-from ..errors import IllConditionedError
+from .._checks import MAX_PHYSICAL, count, integer, nonnegative, positive, real_array
+from ..errors import IllConditionedError, InvalidParameterError
+from ..limits import Limits
 
 __all__ = [
     "InterpolationCondition",
@@ -91,13 +94,45 @@ class ConditionResiduals:
 
 
 def interpolation_conditions(
-    system_type: int, sinusoids: tuple[tuple[float, int], ...]
+    system_type: int, sinusoids: tuple[tuple[float, int], ...], *, limits: Limits | None = None
 ) -> tuple[InterpolationCondition, ...]:
-    """The conditions for Cv of type ``system_type`` with poles at ±jω_i of multiplicity m_i."""
+    """The conditions for Cv of type ``system_type`` with poles at ±jω_i of multiplicity m_i.
+
+    Their number is bounded by ``limits.max_design_order`` (:class:`smithpred.Limits`).
+    """
+    system_type = integer("system_type", system_type, minimum=0)
+    pairs = []
+    for i, item in enumerate(_sequence("sinusoids", sinusoids)):
+        if not isinstance(item, tuple | list) or len(item) != 2:
+            raise InvalidParameterError(f"sinusoids[{i}]", item, "must be a pair (omega, "
+                                        "multiplicity)")
+        pairs.append((positive(f"sinusoids[{i}].omega", item[0], max_abs=MAX_PHYSICAL),
+                      integer(f"sinusoids[{i}].multiplicity", item[1], minimum=1)))
+    r = system_type + 2 * sum(m for _, m in pairs)
+    count("system_type + 2·sum(multiplicity)", r, "max_design_order",
+          "interpolation conditions", limits, "lower the type or the multiplicities")
     out = [InterpolationCondition(0j, k) for k in range(1, system_type + 1)]
-    for omega, mult in sinusoids:
+    for omega, mult in pairs:
         out.extend(InterpolationCondition(1j * omega, k) for k in range(mult))
     return tuple(out)
+
+
+def _sequence(name: str, value: Any) -> list:
+    if isinstance(value, str | bytes | dict) or not hasattr(value, "__iter__"):
+        raise InvalidParameterError(name, value, "must be a sequence")
+    return list(value)
+
+
+def _conditions(conditions: Any) -> tuple[InterpolationCondition, ...]:
+    items = tuple(_sequence("conditions", conditions))
+    if not all(isinstance(c, InterpolationCondition) for c in items):
+        raise InvalidParameterError("conditions", conditions, "must be InterpolationConditions "
+                                    "(from interpolation_conditions)")
+    return items
+
+
+def _polynomial(name: str, value: Any) -> np.ndarray:
+    return np.atleast_1d(real_array(name, value, ndim=(0, 1), min_size=1))
 
 
 def number_of_equations(conditions: tuple[InterpolationCondition, ...]) -> int:
@@ -182,7 +217,14 @@ def solve_numerator(
     IllConditionedError
         If the equilibrated system's condition number exceeds :data:`COND_LIMIT`.
     """
+    a = positive("a", a, max_abs=MAX_PHYSICAL)
+    Td_hat = nonnegative("Td_hat", Td_hat, max_abs=MAX_PHYSICAL)
+    D = _polynomial("D", D)
+    conditions = _conditions(conditions)
     r = number_of_equations(conditions)
+    if D.size != max(r, 1):
+        raise InvalidParameterError("D", D.tolist(), f"must have r = {r} coefficients (degree "
+                                    "r - 1) for these conditions")
     if r == 0:
         return np.zeros(1), 1.0
     M = np.zeros((r, r))
@@ -223,6 +265,9 @@ def condition_residuals(
 
     Φ = Ψ·(common factor) computed from C0's own coefficients, an independent path from the solve.
     """
+    Td_hat = nonnegative("Td_hat", Td_hat, max_abs=MAX_PHYSICAL)
+    c0_num, c0_den = _polynomial("c0_num", c0_num), _polynomial("c0_den", c0_den)
+    conditions = _conditions(conditions)
     absolute = np.zeros(len(conditions))
     relative = np.zeros(len(conditions))
     for i, c in enumerate(conditions):

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from ..errors import InvalidParameterError
+from ..errors import InvalidParameterError, InvalidSystemError
 from ..lti import DelayLTI, tf
 from .velocity import VelocityDesign
 
@@ -21,6 +21,8 @@ def default_cutoff(design: VelocityDesign) -> float:
     InvalidParameterError
         If T0 has no negative real zero (e.g. the 2.3.2 example of 3.1); then give ω_h.
     """
+    if not isinstance(design, VelocityDesign):
+        raise InvalidSystemError(f"design must be a VelocityDesign; got {type(design).__name__}")
     zeros = np.asarray(design.T0_real_zeros, float)
     negative = zeros[zeros < 0]
     if negative.size == 0:

@@ -22,7 +22,7 @@ import numpy as np
 
 from .._checks import MAX_PHYSICAL, complex_array, integer, nonnegative, positive
 from ..errors import IllConditionedError, InvalidParameterError
-from ..limits import DEFAULT_LIMITS, Limits, check_work
+from ..limits import Limits
 from ..lti import DelayLTI, delay, series, tf
 from .interpolation import (
     RESIDUAL_LIMIT,
@@ -217,10 +217,11 @@ def _real_zeros(num: np.ndarray) -> np.ndarray:
 
 
 def _design(Td_hat: float, a: float, system_type: int, sinusoids: tuple[tuple[float, int], ...],
-            D: np.ndarray, free_poles: np.ndarray, name: str) -> VelocityDesign:
+            D: np.ndarray, free_poles: np.ndarray, name: str,
+            limits: Limits | None = None) -> VelocityDesign:
     import control
 
-    conditions = interpolation_conditions(system_type, sinusoids)
+    conditions = interpolation_conditions(system_type, sinusoids, limits=limits)
     overflow = IllConditionedError(
         f"the design overflows double precision (a = {a:g}, Td_hat = {Td_hat:g}, poles up to "
         f"{float(np.max(np.abs(free_poles), initial=a)):.3g}, frequencies up to "
@@ -311,13 +312,10 @@ def internal_model_design(
     Td_hat = _check_td(Td_hat)
     system_type = _check_type(system_type)
     sinusoids = _check_sinusoids(sinusoids)
-    r = number_of_equations(interpolation_conditions(system_type, sinusoids))
-    check_work("system_type + 2·sum(multiplicity)", r, r,
-               (DEFAULT_LIMITS if limits is None else limits).max_design_order,
-               "interpolation conditions", "lower the type or the multiplicities")
+    r = number_of_equations(interpolation_conditions(system_type, sinusoids, limits=limits))
     poles = _check_free_poles(free_poles, max(r - 1, 0))
     D = np.real(np.poly(poles)) if poles.size else np.array([1.0])
-    return _design(Td_hat, a, system_type, sinusoids, D, poles, "general")
+    return _design(Td_hat, a, system_type, sinusoids, D, poles, "general", limits)
 
 
 

@@ -234,8 +234,6 @@ def as_delay_lti(x: Any) -> DelayLTI:
     """Coerce a system-like value (DelayLTI, python-control object, scalar, matrix) to DelayLTI."""
     if isinstance(x, DelayLTI):
         return x
-    if isinstance(x, (int, float, np.integer, np.floating)) or (
-        isinstance(x, (np.ndarray, list, tuple)) and np.asarray(x).dtype.kind in "biuf"
-    ):
+    if isinstance(x, (int, float, np.integer, np.floating, np.ndarray, list, tuple)):
         return gain(x)
     return from_control(x)

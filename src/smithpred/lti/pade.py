@@ -7,9 +7,9 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import integer, positive
+from .._checks import integer, limits_of, positive
 from ..errors import InvalidParameterError
-from ..limits import DEFAULT_LIMITS, Limits, check_work
+from ..limits import Limits, check_work
 from .system import DelayLTI
 
 __all__ = ["pade_coefficients", "pade_delay", "pade_system"]
@@ -40,7 +40,7 @@ def pade_coefficients(tau: float, order: int, *,
 
 def _order(order: Any, name: str, limits: Limits | None) -> int:
     n = integer(name, order, minimum=0)
-    lim = DEFAULT_LIMITS if limits is None else limits
+    lim = limits_of(limits)
     check_work(name, n, n, lim.max_pade_order, "Padé order",
                "high orders are ill-conditioned and buy nothing; raise Limits.max_pade_order "
                "to go further")

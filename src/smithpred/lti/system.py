@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import complex_array, real_array, real_number
+from .._checks import complex_array, limits_of, real_array, real_number
 from ..errors import DimensionMismatchError, InvalidParameterError, UnsupportedOperationError
 from ..limits import Limits, check_memory
 
@@ -107,9 +107,9 @@ class DelayLTI:
         tau.setflags(write=False)
         object.__setattr__(self, "tau", tau)
         nw = tau.size
-        a = np.array(self.A, dtype=float)
+        a = real_array("A", self.A)
         n = a.shape[0] if a.size else 0
-        d11 = np.atleast_2d(np.array(self.D11, dtype=float))
+        d11 = np.atleast_2d(real_array("D11", self.D11, ndim=(0, 1, 2)))
         ny, nu = d11.shape
         shapes = {
             "A": (n, n),
@@ -246,7 +246,7 @@ class DelayLTI:
         pts = pts.reshape(-1)
         n, m = self.nstates, self.ninputs + self.ndelays
         check_memory(name, f"{pts.size} points", 48.0 * pts.size * (n * (n + m) + m * m + 1),
-                     limits, "evaluate fewer points at a time")
+                     limits_of(limits), "evaluate fewer points at a time")
         try:
             with np.errstate(all="ignore"):
                 g = self._evaluate(pts)  # (len, ny, nu)
