@@ -24,3 +24,13 @@ bench: $(STAMP)
 
 clean:
 	rm -rf $(VENV) build dist report .pytest_cache
+
+# Long fuzz run (tests/fuzz): FUZZ_EXAMPLES arm files and API calls; every outcome is logged and
+# the counts (tracebacks, hangs, partial writes, untyped errors) printed at the end.
+.PHONY: fuzz
+FUZZ_EXAMPLES ?= 2000
+fuzz: $(STAMP)
+	rm -f $(VENV)/fuzz.log
+	SMITHPRED_FUZZ_EXAMPLES=$(FUZZ_EXAMPLES) SMITHPRED_FUZZ_LOG=$(VENV)/fuzz.log \
+		$(BIN)/pytest -q -p no:cacheprovider tests/fuzz
+	$(BIN)/python -m tests.fuzz.summary $(VENV)/fuzz.log

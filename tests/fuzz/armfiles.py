@@ -136,13 +136,17 @@ def mutated_document(draw: st.DrawFn) -> dict[str, Any]:
     for _ in range(draw(st.integers(1, 3))):
         every = paths(doc)
         path = draw(st.sampled_from(every))
-        action = draw(st.sampled_from(["value", "value", "value", "delete", "unknown",
+        action = draw(st.sampled_from(["value", "value", "scale", "scale", "delete", "unknown",
                                        "grow", "wrap"]))
         node = doc
         for p in path[:-1]:
             node = node[p]
         if action == "value":
             _set(doc, path, draw(_VALUES))
+        elif action == "scale":  # a plausible change that keeps the file valid more often
+            current = node[path[-1]]
+            if isinstance(current, float):
+                node[path[-1]] = current * draw(st.sampled_from([0.3, 0.8, 1.2, 2.0, 5.0, 20.0]))
         elif action == "delete":
             _delete(doc, path)
         elif action == "unknown":

@@ -32,7 +32,8 @@ def _public() -> dict[str, object]:
                           (sp.analysis, sp.analysis.__all__)):
         for name in names:
             obj = getattr(module, name)
-            if callable(obj) and not inspect.ismodule(obj):
+            protocol = getattr(obj, "_is_protocol", False)  # typing constructs, not callables
+            if callable(obj) and not inspect.ismodule(obj) and not protocol:
                 out[f"{module.__name__}.{name}"] = obj
     return out
 

@@ -137,7 +137,7 @@ def _polynomial(name: str, value: Any) -> np.ndarray:
 
 def number_of_equations(conditions: tuple[InterpolationCondition, ...]) -> int:
     """r, the number of real equations (one per condition at 0, two per condition at jω)."""
-    return sum(c.real_equations for c in conditions)
+    return sum(c.real_equations for c in _conditions(conditions))
 
 
 def _taylor(poly: np.ndarray, s0: complex, order: int) -> np.ndarray:

@@ -99,6 +99,8 @@ class VelocityDesign:
     coefficients: Mapping[str, float] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
+        if not isinstance(self.coefficients, Mapping):
+            raise InvalidParameterError("coefficients", self.coefficients, "must be a mapping")
         object.__setattr__(self, "coefficients", MappingProxyType(dict(self.coefficients)))
         for name in ("free_poles", "closed_loop_poles", "T0_numerator", "T0_real_zeros"):
             arr = np.array(getattr(self, name), copy=True)

@@ -15,7 +15,12 @@ import numpy as np
 from scipy.linalg import block_diag
 
 from .._checks import real_number
-from ..errors import DimensionMismatchError, IllPosedLoopError, UnsupportedOperationError
+from ..errors import (
+    DimensionMismatchError,
+    IllPosedLoopError,
+    InvalidParameterError,
+    UnsupportedOperationError,
+)
 from .construct import as_delay_lti
 from .system import DelayLTI
 
@@ -38,6 +43,16 @@ def _bd(*mats: np.ndarray) -> np.ndarray:
     rows = sum(m.shape[0] for m in mats)
     cols = sum(m.shape[1] for m in mats)
     return block_diag(*mats) if rows and cols else np.zeros((rows, cols))
+
+
+def _systems(name: str, systems: Any) -> list[DelayLTI]:
+    """At least one system, each coerced to a DelayLTI."""
+    if isinstance(systems, str | bytes) or not hasattr(systems, "__iter__"):
+        raise InvalidParameterError("systems", systems, f"{name} needs a sequence of systems")
+    s = [as_delay_lti(x) for x in systems]
+    if not s:
+        raise DimensionMismatchError(f"{name} needs at least one system")
+    return s
 
 
 def append(*systems: Any) -> DelayLTI:
@@ -146,7 +161,7 @@ def static_feedback(sys: DelayLTI, K: np.ndarray) -> DelayLTI:
 
 def series(*systems: Any) -> DelayLTI:
     """Series connection, first system first: ``series(G1, G2) = G2 · G1``."""
-    s = [as_delay_lti(x) for x in systems]
+    s = _systems("series", systems)
     result = s[0]
     for nxt in s[1:]:
         result = _series2(result, nxt)
@@ -246,7 +261,7 @@ def feedback(G: Any, H: Any = 1.0, sign: float = -1.0) -> DelayLTI:
 
 def hstack(systems: Sequence[Any]) -> DelayLTI:
     """``[G1, G2, ...]``: same outputs, inputs side by side (outputs are summed)."""
-    s = [as_delay_lti(x) for x in systems]
+    s = _systems("hstack", systems)
     ny = s[0].noutputs
     if any(x.noutputs != ny for x in s):
         counts = [x.noutputs for x in s]
@@ -259,7 +274,7 @@ def hstack(systems: Sequence[Any]) -> DelayLTI:
 
 def vstack(systems: Sequence[Any]) -> DelayLTI:
     """``[G1; G2; ...]``: same inputs, outputs stacked."""
-    s = [as_delay_lti(x) for x in systems]
+    s = _systems("vstack", systems)
     nu = s[0].ninputs
     if any(x.ninputs != nu for x in s):
         counts = [x.ninputs for x in s]

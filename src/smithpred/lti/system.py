@@ -51,7 +51,11 @@ def _names(kind: str, names: Any, count: int) -> tuple[str, ...] | None:
         return None
     if isinstance(names, str):
         names = (names,)
-    names = tuple(str(n) for n in names)
+    if isinstance(names, dict) or not hasattr(names, "__iter__"):
+        raise InvalidParameterError(f"{kind}_names", names, "must be a sequence of strings")
+    names = tuple(names)
+    if not all(isinstance(n, str) for n in names):
+        raise InvalidParameterError(f"{kind}_names", names, "must be a sequence of strings")
     if len(names) != count:
         raise DimensionMismatchError(f"{kind} names {names} given for {count} {kind}s")
     if len(set(names)) != len(names):
