@@ -32,6 +32,7 @@ from ..limits import Limits, check_memory
 __all__ = ["DelayLTI"]
 
 _MATRICES = ("A", "B1", "B2", "C1", "C2", "D11", "D12", "D21", "D22")
+_CHUNK_BYTES = 2**27  # scratch memory of one chunk of evaluation points
 
 
 def _as_matrix(name: str, value: Any, shape: tuple[int, int]) -> np.ndarray:
@@ -249,11 +250,14 @@ class DelayLTI:
         scalar = pts.ndim == 0
         pts = pts.reshape(-1)
         n, m = self.nstates, self.ninputs + self.ndelays
-        check_memory(name, f"{pts.size} points", 48.0 * pts.size * (n * (n + m) + m * m + 1),
+        check_memory(name, f"{pts.size} points", 16.0 * pts.size * self.noutputs * self.ninputs,
                      limits_of(limits), "evaluate fewer points at a time")
+        per_point = 32.0 * (n * n + n * m + (self.noutputs + self.ndelays) * m + 1)
+        step = max(1, int(_CHUNK_BYTES // per_point))  # bounded scratch memory per chunk
         try:
             with np.errstate(all="ignore"):
-                g = self._evaluate(pts)  # (len, ny, nu)
+                g = np.concatenate([self._evaluate(pts[i:i + step])
+                                    for i in range(0, max(pts.size, 1), step)])
         except np.linalg.LinAlgError:
             raise InvalidParameterError(
                 name, raw, "must not contain a pole of the system (s I - A or the delay loop "
