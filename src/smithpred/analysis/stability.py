@@ -32,6 +32,7 @@ from typing import Any
 
 import numpy as np
 
+from .._checks import positive
 from ..errors import IllConditionedError
 from ..lti import DelayLTI, as_delay_lti
 from .charfun import characteristic_phase, check_retarded, tail_argument
@@ -125,7 +126,7 @@ def stability_report(system: Any, radius: float | None = None) -> StabilityRepor
     sys = as_delay_lti(system)
     check_retarded(sys)
     if radius is not None:
-        return _report(sys, float(radius))
+        return _report(sys, positive("radius", radius))
     for r in (1e-6, 1e-4):
         try:
             return _report(sys, r)

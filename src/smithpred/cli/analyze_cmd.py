@@ -40,6 +40,7 @@ from .armfile import (
     EXIT_UNSTABLE,
     add_file_argument,
     check_out,
+    finite_json,
     load_setup,
     print_json,
     staged_out,
@@ -208,8 +209,8 @@ def run(args: argparse.Namespace) -> int:
     with staged_out(args.out) as tmp:
         write_tables(tmp, result, setup)
         write_figures(tmp, result, setup)
-        (tmp / "analysis.json").write_text(json.dumps(summary, indent=2, allow_nan=False) + "\n",
-                                           encoding="utf-8")
+        (tmp / "analysis.json").write_text(
+            json.dumps(finite_json(summary), indent=2, allow_nan=False) + "\n", encoding="utf-8")
     if args.json:
         print_json(summary)
     else:

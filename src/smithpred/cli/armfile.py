@@ -117,8 +117,25 @@ def number_json(value: Any) -> float | None:
     return x if np.isfinite(x) else None
 
 
+def finite_json(data: Any) -> Any:
+    """``data`` with every non-finite float replaced by None (JSON has no NaN or inf).
+
+    Examples
+    --------
+    >>> finite_json({"a": [1.0, float("nan")], "b": float("inf")})
+    {'a': [1.0, None], 'b': None}
+    """
+    if isinstance(data, dict):
+        return {k: finite_json(v) for k, v in data.items()}
+    if isinstance(data, list | tuple):
+        return [finite_json(v) for v in data]
+    if isinstance(data, float | np.floating):
+        return float(data) if np.isfinite(data) else None
+    return data
+
+
 def print_json(data: Any) -> None:
-    print(json.dumps(data, indent=2, sort_keys=False))
+    print(json.dumps(finite_json(data), indent=2, sort_keys=False, allow_nan=False))
 
 
 #: Exit code of ``simulate``/``analyze`` when the closed loop is unstable (exact verdict).

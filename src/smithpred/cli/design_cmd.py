@@ -118,6 +118,10 @@ def _pade_json(pade: Any) -> dict[str, Any]:
     }
 
 
+def _fmt(value: float | None, spec: str) -> str:
+    return "none (not finite)" if value is None else format(value, spec)
+
+
 def _print(rep: dict[str, Any]) -> None:
     d = rep["design"]
     c = rep["controller"]
@@ -141,8 +145,9 @@ def _print(rep: dict[str, Any]) -> None:
     poles = [complex(p["re"], p["im"]) for p in d["closed_loop_poles"]]
     print(f"closed-loop poles: {roots_str(poles)}")
     print(f"real zeros of T0:  {roots_str(d['T0_real_zeros'])}")
-    print(f"interpolation conditions met to {d['interpolation_residual_max_relative']:.2e} "
-          f"(relative); condition number {d['condition_number']:.3g}")
+    print(f"interpolation conditions met to "
+          f"{_fmt(d['interpolation_residual_max_relative'], '.2e')} (relative); condition number "
+          f"{_fmt(d['condition_number'], '.3g')}")
     print()
     print("Cv(s) = R̂ε^-1(s)/K̂ · C0(s) / (1 + C0(s) (1 - e^(-T̂d s))/s)          (2.3)")
     print(f"  K̂ = {c['K_hat']:g}, T̂d = {c['Td_hat']:g} s")
@@ -166,7 +171,8 @@ def _print(rep: dict[str, Any]) -> None:
     print(f"  Cv1(s) ≈ ({poly_str(p['Cv1']['num'])}) / ({poly_str(p['Cv1']['den'])})")
     print(f"  poles of Cv1: {roots_str([complex(z['re'], z['im']) for z in p['Cv1_poles']])}")
     print(f"  type {p['system_type']} kept; static-gain compensation K1p = "
-          f"{p['static_gain_compensation']:.6g}" + (" (applied)" if p["compensated"] else ""))
+          f"{_fmt(p['static_gain_compensation'], '.6g')}"
+          + (" (applied)" if p["compensated"] else ""))
     for sp in p["sinusoid_poles"]:
         z = complex(sp["pole"]["re"], sp["pole"]["im"])
         print(f"  pole at j{sp['omega']:g} moved to {z.real:.4g} + {z.imag:.6g}j "

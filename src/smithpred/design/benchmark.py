@@ -370,6 +370,9 @@ def thesis_benchmark(eps: float = 1e-3, modes_hat: Any = None,
         ``None``: the proportional rule; or any value :func:`matausek_micic` accepts.
     """
     arm = FlexibleArm.thesis() if modes_hat is None else modes_hat
+    if not isinstance(arm, FlexibleArm):
+        raise InvalidSystemError(f"modes_hat must be a FlexibleArm or None; got "
+                                 f"{type(arm).__name__}")
     if isinstance(disturbance_controller, str) and disturbance_controller == "pd":
         disturbance_controller = pd_disturbance_controller(arm.K, arm.Td)
     return matausek_micic(arm.K, arm.Td, THESIS_BENCHMARK_TR, disturbance_controller,

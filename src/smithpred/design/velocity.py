@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .._checks import MAX_PHYSICAL, complex_array, integer, nonnegative, positive
+from .._checks import MAX_PHYSICAL, complex_array, integer, nonnegative, positive, real_array
 from ..errors import IllConditionedError, InvalidParameterError
 from ..limits import Limits
 from ..lti import DelayLTI, delay, series, tf
@@ -103,7 +103,8 @@ class VelocityDesign:
             raise InvalidParameterError("coefficients", self.coefficients, "must be a mapping")
         object.__setattr__(self, "coefficients", MappingProxyType(dict(self.coefficients)))
         for name in ("free_poles", "closed_loop_poles", "T0_numerator", "T0_real_zeros"):
-            arr = np.array(getattr(self, name), copy=True)
+            check = real_array if name.startswith("T0") else complex_array
+            arr = check(name, getattr(self, name), ndim=1)
             arr.setflags(write=False)
             object.__setattr__(self, name, arr)
 

@@ -55,6 +55,19 @@ def _systems(name: str, systems: Any) -> list[DelayLTI]:
     return s
 
 
+def _names_list(name: str, value: Any, pairs: bool = False) -> list:
+    """A list of signal names (or of (source, destination) name pairs)."""
+    if isinstance(value, str | bytes) or not hasattr(value, "__iter__"):
+        raise InvalidParameterError(name, value, "must be a sequence")
+    items = list(value)
+    ok = (lambda x: isinstance(x, tuple | list) and len(x) == 2
+          and all(isinstance(n, str) for n in x)) if pairs else (lambda x: isinstance(x, str))
+    if not all(ok(x) for x in items):
+        what = "(source, destination) pairs of signal names" if pairs else "signal names"
+        raise InvalidParameterError(name, value, f"must be a sequence of {what}")
+    return items
+
+
 def append(*systems: Any) -> DelayLTI:
     """Block-diagonal stack: inputs and outputs of all systems side by side, no coupling."""
     s = [as_delay_lti(x) for x in systems]
@@ -340,7 +353,10 @@ def connect(blocks: Sequence[Any], connections: Sequence[tuple[str, str]],
     >>> abs(T.evaluate(0.0))
     1.0
     """
-    s = [as_delay_lti(b) for b in blocks]
+    s = _systems("connect", blocks)
+    connections = _names_list("connections", connections, pairs=True)
+    inputs = _names_list("inputs", inputs)
+    outputs = _names_list("outputs", outputs)
     for b in s:
         if b.input_names is None or b.output_names is None:
             raise DimensionMismatchError("every block given to connect must name its signals")

@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from .._checks import real_array, real_number
 from ..errors import DimensionMismatchError, InvalidParameterError
 
 __all__ = ["StepInfo", "step_info", "iae", "ise", "itae"]
@@ -48,11 +49,8 @@ class StepInfo:
 
 
 def _signal(t: Any, y: Any, name: str = "y") -> tuple[np.ndarray, np.ndarray]:
-    try:
-        tt = np.asarray(t, dtype=float)
-        yy = np.asarray(y, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InvalidParameterError(name, y, "t and the signal must be real arrays") from exc
+    tt = real_array("t", t, what="a 1-D array of times")
+    yy = real_array(name, y, what="a real array (the signal)")
     if tt.ndim != 1 or tt.size < 2:
         raise InvalidParameterError("t", t, "must be a 1-D array of at least 2 times")
     if yy.shape != tt.shape:
@@ -116,10 +114,10 @@ def step_info(t: Any, y: Any, settling_band: float = 0.02,
     (3.912, 2.1972)
     """
     tt, yy = _signal(t, y)
-    band = float(settling_band)
+    band = real_number("settling_band", settling_band)
     if not 0 < band < 1:
         raise InvalidParameterError("settling_band", settling_band, "must lie in (0, 1)")
-    final = float(yy[-1]) if steady_state is None else float(steady_state)
+    final = float(yy[-1]) if steady_state is None else real_number("steady_state", steady_state)
     if not np.isfinite(final):
         raise InvalidParameterError("steady_state", steady_state, "must be finite")
     delta = final - float(yy[0])
