@@ -121,7 +121,8 @@ def _delete(doc: Any, path: tuple) -> None:
 
 @st.composite
 def mutated_document(draw: st.DrawFn) -> dict[str, Any]:
-    """The base document with 1-3 mutations at any key path."""
+    """The base document with 1-3 mutations at any key path (a third of the documents get
+    only plausible ones: numbers scaled, lists grown)."""
     doc = copy.deepcopy(base_document())
     if draw(st.booleans()):  # sometimes start from the general design or extra modes
         doc["design"] = draw(st.sampled_from([
@@ -133,11 +134,13 @@ def mutated_document(draw: st.DrawFn) -> dict[str, Any]:
             {"kind": "constant_ramp_sinusoid", "a": 1.0, "e": 2.0, "f": 3.0, "n": 1.0,
              "omega_d": 1.5},
         ]))
+    gentle = draw(st.integers(0, 2)) == 0  # plausible changes only: files that mostly run
+    actions = ["scale", "scale", "scale", "grow"] if gentle else [
+        "value", "value", "scale", "scale", "delete", "unknown", "grow", "wrap"]
     for _ in range(draw(st.integers(1, 3))):
         every = paths(doc)
         path = draw(st.sampled_from(every))
-        action = draw(st.sampled_from(["value", "value", "scale", "scale", "delete", "unknown",
-                                       "grow", "wrap"]))
+        action = draw(st.sampled_from(actions))
         node = doc
         for p in path[:-1]:
             node = node[p]
