@@ -138,6 +138,12 @@ def print_json(data: Any) -> None:
     print(json.dumps(finite_json(data), indent=2, sort_keys=False, allow_nan=False))
 
 
+def prepare_out(path: Path) -> Path:
+    """Create the output directory (called only after everything has been computed)."""
+    path.mkdir(parents=True, exist_ok=True)
+    return path
+
+
 #: Exit code of ``simulate``/``analyze`` when the closed loop is unstable (exact verdict).
 EXIT_UNSTABLE = 3
 

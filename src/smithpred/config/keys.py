@@ -87,9 +87,10 @@ def key_for(stage: str, name: str) -> str | None:
     if stage == "pade":
         return "controller.pade_order" if name.startswith("order") else None
     if stage.startswith("simulation.runs"):
-        table = {"t": "simulation.horizon", "horizon": "simulation.horizon",
+        table = {"t": "simulation.horizon / simulation.dt", "horizon": "simulation.horizon",
                  "dt": "simulation.dt", "max_step": "simulation.dt",
-                 "Td_hat": "controller.Td_hat", "u": stage, "u(t)": stage}
+                 "Td_hat": "controller.Td_hat", "delay": "plant.true.Td / controller.Td_hat",
+                 "mode": "plant.true.modes / controller.eps", "u": stage, "u(t)": stage}
         return table.get(name)
     if stage == "analysis.vm_map":
         return {"K": "analysis.vm_map.K", "Td": "analysis.vm_map.Td",
