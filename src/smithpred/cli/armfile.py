@@ -120,8 +120,31 @@ def number_json(value: Any) -> float | None:
     return x if np.isfinite(x) else None
 
 
+def finite_json(data: Any) -> Any:
+    """``data`` with every non-finite float replaced by None (JSON has no NaN or inf).
+
+    Examples
+    --------
+    >>> finite_json({"a": [1.0, float("nan")], "b": float("inf")})
+    {'a': [1.0, None], 'b': None}
+    """
+    if isinstance(data, dict):
+        return {k: finite_json(v) for k, v in data.items()}
+    if isinstance(data, list | tuple):
+        return [finite_json(v) for v in data]
+    if isinstance(data, float | np.floating):
+        return float(data) if np.isfinite(data) else None
+    return data
+
+
 def print_json(data: Any) -> None:
-    print(json.dumps(data, indent=2, sort_keys=False))
+    print(json.dumps(finite_json(data), indent=2, sort_keys=False, allow_nan=False))
+
+
+def prepare_out(path: Path) -> Path:
+    """Create the output directory (called only after everything has been computed)."""
+    path.mkdir(parents=True, exist_ok=True)
+    return path
 
 
 #: Exit code of ``simulate``/``analyze`` when the closed loop is unstable (exact verdict).
@@ -153,8 +176,10 @@ def check_out(path: Path, command: str) -> str | None:
     ancestor = ancestor if ancestor.exists() else Path.cwd()
     if not ancestor.is_dir():
         return f"{head}: {ancestor} is not a directory"
-    if not os.access(ancestor, os.W_OK | os.X_OK):
-        return f"{head}: {ancestor} is not writable"
+    try:  # the one sure test: make (and remove) a folder where the outputs will be staged
+        Path(tempfile.mkdtemp(prefix=".smithpred-", dir=ancestor)).rmdir()
+    except OSError as exc:
+        return f"{head}: cannot write in {ancestor} ({exc.strerror})"
     return None
 
 

@@ -15,7 +15,12 @@ import numpy as np
 from scipy.linalg import block_diag
 
 from .._checks import real_number
-from ..errors import DimensionMismatchError, IllPosedLoopError, UnsupportedOperationError
+from ..errors import (
+    DimensionMismatchError,
+    IllPosedLoopError,
+    InvalidParameterError,
+    UnsupportedOperationError,
+)
 from .construct import as_delay_lti
 from .system import DelayLTI
 
@@ -38,6 +43,29 @@ def _bd(*mats: np.ndarray) -> np.ndarray:
     rows = sum(m.shape[0] for m in mats)
     cols = sum(m.shape[1] for m in mats)
     return block_diag(*mats) if rows and cols else np.zeros((rows, cols))
+
+
+def _systems(name: str, systems: Any) -> list[DelayLTI]:
+    """At least one system, each coerced to a DelayLTI."""
+    if isinstance(systems, str | bytes) or not hasattr(systems, "__iter__"):
+        raise InvalidParameterError("systems", systems, f"{name} needs a sequence of systems")
+    s = [as_delay_lti(x) for x in systems]
+    if not s:
+        raise DimensionMismatchError(f"{name} needs at least one system")
+    return s
+
+
+def _names_list(name: str, value: Any, pairs: bool = False) -> list:
+    """A list of signal names (or of (source, destination) name pairs)."""
+    if isinstance(value, str | bytes) or not hasattr(value, "__iter__"):
+        raise InvalidParameterError(name, value, "must be a sequence")
+    items = list(value)
+    ok = (lambda x: isinstance(x, tuple | list) and len(x) == 2
+          and all(isinstance(n, str) for n in x)) if pairs else (lambda x: isinstance(x, str))
+    if not all(ok(x) for x in items):
+        what = "(source, destination) pairs of signal names" if pairs else "signal names"
+        raise InvalidParameterError(name, value, f"must be a sequence of {what}")
+    return items
 
 
 def append(*systems: Any) -> DelayLTI:
@@ -146,7 +174,7 @@ def static_feedback(sys: DelayLTI, K: np.ndarray) -> DelayLTI:
 
 def series(*systems: Any) -> DelayLTI:
     """Series connection, first system first: ``series(G1, G2) = G2 · G1``."""
-    s = [as_delay_lti(x) for x in systems]
+    s = _systems("series", systems)
     result = s[0]
     for nxt in s[1:]:
         result = _series2(result, nxt)
@@ -246,7 +274,7 @@ def feedback(G: Any, H: Any = 1.0, sign: float = -1.0) -> DelayLTI:
 
 def hstack(systems: Sequence[Any]) -> DelayLTI:
     """``[G1, G2, ...]``: same outputs, inputs side by side (outputs are summed)."""
-    s = [as_delay_lti(x) for x in systems]
+    s = _systems("hstack", systems)
     ny = s[0].noutputs
     if any(x.noutputs != ny for x in s):
         counts = [x.noutputs for x in s]
@@ -259,7 +287,7 @@ def hstack(systems: Sequence[Any]) -> DelayLTI:
 
 def vstack(systems: Sequence[Any]) -> DelayLTI:
     """``[G1; G2; ...]``: same inputs, outputs stacked."""
-    s = [as_delay_lti(x) for x in systems]
+    s = _systems("vstack", systems)
     nu = s[0].ninputs
     if any(x.ninputs != nu for x in s):
         counts = [x.ninputs for x in s]
@@ -325,7 +353,10 @@ def connect(blocks: Sequence[Any], connections: Sequence[tuple[str, str]],
     >>> abs(T.evaluate(0.0))
     1.0
     """
-    s = [as_delay_lti(b) for b in blocks]
+    s = _systems("connect", blocks)
+    connections = _names_list("connections", connections, pairs=True)
+    inputs = _names_list("inputs", inputs)
+    outputs = _names_list("outputs", outputs)
     for b in s:
         if b.input_names is None or b.output_names is None:
             raise DimensionMismatchError("every block given to connect must name its signals")

@@ -26,13 +26,14 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import complex_array, real_array, real_number
+from .._checks import complex_array, limits_of, real_array, real_number
 from ..errors import DimensionMismatchError, InvalidParameterError, UnsupportedOperationError
 from ..limits import Limits, check_memory
 
 __all__ = ["DelayLTI"]
 
 _MATRICES = ("A", "B1", "B2", "C1", "C2", "D11", "D12", "D21", "D22")
+_CHUNK_BYTES = 2**27  # scratch memory of one chunk of evaluation points
 
 
 def _as_matrix(name: str, value: Any, shape: tuple[int, int]) -> np.ndarray:
@@ -52,7 +53,11 @@ def _names(kind: str, names: Any, count: int) -> tuple[str, ...] | None:
         return None
     if isinstance(names, str):
         names = (names,)
-    names = tuple(str(n) for n in names)
+    if isinstance(names, dict) or not hasattr(names, "__iter__"):
+        raise InvalidParameterError(f"{kind}_names", names, "must be a sequence of strings")
+    names = tuple(names)
+    if not all(isinstance(n, str) for n in names):
+        raise InvalidParameterError(f"{kind}_names", names, "must be a sequence of strings")
     if len(names) != count:
         raise DimensionMismatchError(f"{kind} names {names} given for {count} {kind}s")
     if len(set(names)) != len(names):
@@ -108,9 +113,9 @@ class DelayLTI:
         tau.setflags(write=False)
         object.__setattr__(self, "tau", tau)
         nw = tau.size
-        a = np.array(self.A, dtype=float)
+        a = real_array("A", self.A)
         n = a.shape[0] if a.size else 0
-        d11 = np.atleast_2d(np.array(self.D11, dtype=float))
+        d11 = np.atleast_2d(real_array("D11", self.D11, ndim=(0, 1, 2)))
         ny, nu = d11.shape
         shapes = {
             "A": (n, n),
@@ -252,11 +257,14 @@ class DelayLTI:
         scalar = pts.ndim == 0
         pts = pts.reshape(-1)
         n, m = self.nstates, self.ninputs + self.ndelays
-        check_memory(name, f"{pts.size} points", 48.0 * pts.size * (n * (n + m) + m * m + 1),
-                     limits, "evaluate fewer points at a time")
+        check_memory(name, f"{pts.size} points", 16.0 * pts.size * self.noutputs * self.ninputs,
+                     limits_of(limits), "evaluate fewer points at a time")
+        per_point = 32.0 * (n * n + n * m + (self.noutputs + self.ndelays) * m + 1)
+        step = max(1, int(_CHUNK_BYTES // per_point))  # bounded scratch memory per chunk
         try:
             with np.errstate(all="ignore"):
-                g = self._evaluate(pts)  # (len, ny, nu)
+                g = np.concatenate([self._evaluate(pts[i:i + step])
+                                    for i in range(0, max(pts.size, 1), step)])
         except np.linalg.LinAlgError:
             raise InvalidParameterError(
                 name, raw, "must not contain a pole of the system (s I - A or the delay loop "
