@@ -28,7 +28,6 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from scipy.optimize import minimize_scalar
 
 from ..lti import feedback
 from .nyquist import loop_frequency_grid, siso
@@ -195,6 +194,8 @@ def margins(G: Any, omega_min: float | None = None, omega_max: float | None = No
 
 
 def _vector_margin(sys, w: np.ndarray, g: np.ndarray) -> tuple[float, float]:
+    from scipy.optimize import minimize_scalar  # lazily: keeps import smithpred fast
+
     dist = np.abs(1.0 + g)
     i = int(np.nanargmin(dist))
     lo, hi = math.log(w[max(i - 1, 0)]), math.log(w[min(i + 1, w.size - 1)])

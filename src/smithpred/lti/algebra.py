@@ -12,7 +12,6 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
-from scipy.linalg import block_diag
 
 from ..errors import DimensionMismatchError, IllPosedLoopError, UnsupportedOperationError
 from .construct import as_delay_lti
@@ -34,6 +33,8 @@ __all__ = [
 
 
 def _bd(*mats: np.ndarray) -> np.ndarray:
+    from scipy.linalg import block_diag  # lazily: scipy is not needed to import smithpred
+
     rows = sum(m.shape[0] for m in mats)
     cols = sum(m.shape[1] for m in mats)
     return block_diag(*mats) if rows and cols else np.zeros((rows, cols))

@@ -27,7 +27,6 @@ from functools import lru_cache
 from math import comb, factorial
 
 import numpy as np
-from scipy.linalg import expm
 
 from ..lti import DelayLTI
 
@@ -160,6 +159,8 @@ def _gamma(A: np.ndarray, blocks: list[tuple[np.ndarray, int]], length: float,
         chain = np.arange(col, col + (q - 1) * nb)
         M[chain, chain + nb] = 1.0
         col += q * nb
+    from scipy.linalg import expm  # lazily: scipy is not needed to import smithpred
+
     E = expm(M) if size else M
     out = []
     for (B, q), c0 in zip(blocks, starts, strict=True):

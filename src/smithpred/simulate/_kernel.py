@@ -215,10 +215,18 @@ HAVE_NUMBA = importlib.util.find_spec("numba") is not None
 
 @lru_cache(maxsize=1)
 def compiled():
-    """:func:`run_loops` compiled by numba (``cache=True``: reused across processes)."""
+    """:func:`run_loops` compiled by numba (``cache=True``: reused across processes).
+
+    numba keeps the machine code beside this file, or in its user-wide cache directory when
+    that is read-only (``NUMBA_CACHE_DIR`` chooses another); with no writable place at all the
+    kernel is compiled in memory (about a second, once per process) instead of failing.
+    """
     import numba
 
-    return numba.njit(cache=True, fastmath=True)(run_loops)
+    try:
+        return numba.njit(cache=True, fastmath=True)(run_loops)
+    except RuntimeError:  # numba: "cannot cache function ...: no locator available"
+        return numba.njit(fastmath=True)(run_loops)
 
 
 def run_compiled(disc, ug, nsub, x0):
