@@ -111,10 +111,15 @@ class FamilyResponse:
     def step_info(self, settling_band: float = 0.02,
                   steady_state: float | None = None) -> FamilyStepInfo:
         """Per-plant characteristics of the velocity ``y`` (see :func:`smithpred.step_info`)
-        and the peak torque ``max |u|``; meaningful for a step of r (y goes to 1)."""
+        and the peak torque ``max |u|``. For a step of d (y returns to 0) only the peaks are
+        defined: settling time, rise time and overshoot are nan."""
         y, u = self.output("y"), self.output("u")
-        infos = [step_info(self.t, row, settling_band, steady_state) for row in y]
-        out = {name: np.array([getattr(i, name) for i in infos]) for name in _FIELDS[:4]}
+        if self.input == "r":
+            infos = [step_info(self.t, row, settling_band, steady_state) for row in y]
+            out = {name: np.array([getattr(i, name) for i in infos]) for name in _FIELDS[:4]}
+        else:
+            out = {name: np.full(y.shape[0], np.nan) for name in _FIELDS[:3]}
+            out["peak"] = np.max(np.abs(y), axis=1)
         out["peak_torque"] = np.max(np.abs(u), axis=1)
         for arr in out.values():
             arr.setflags(write=False)

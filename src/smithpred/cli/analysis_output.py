@@ -101,6 +101,64 @@ def robustness_json(family: Any, rob: Any) -> dict[str, Any]:
     }
 
 
+#: Percentiles of the time-domain family study reported in analysis.json and the figure.
+TIME_FAMILY_PERCENTILES = (5.0, 50.0, 95.0)
+
+
+def time_family_json(tf: dict[str, Any]) -> dict[str, Any]:
+    """[analysis.time_family]: the family and per input the percentiles of the step
+    characteristics (settling time, rise time, overshoot, peak, peak torque)."""
+    spec = tf["spec"]
+    out: dict[str, Any] = {"family": spec.family, "members": len(tf["family"]),
+                           "seed": spec.seed, "percentiles": list(TIME_FAMILY_PERCENTILES),
+                           "responses": {}}
+    for name, fam in tf["responses"].items():
+        p = fam.percentiles(TIME_FAMILY_PERCENTILES).as_dict()
+        out["responses"][name] = {"percentiles": {k: [number_json(v) for v in vals]
+                                                  for k, vals in p.items()}}
+    return out
+
+
+def _write_time_family(out: Path, tf: dict[str, Any]) -> None:
+    """``time_family_<input>.csv``: the step characteristics of every member."""
+    for name, fam in tf["responses"].items():
+        info = fam.step_info()
+        fields = ("settling_time", "rise_time", "overshoot_pct", "peak", "peak_torque")
+        rows = [",".join(["member", *fields])]
+        for i, label in enumerate(fam.labels):
+            rows.append(",".join([f'"{label}"', *(_cell(getattr(info, f)[i]) for f in fields)]))
+        (out / f"time_family_{name}.csv").write_text("\n".join(rows) + "\n", encoding="utf-8")
+
+
+def _time_family_figure(plt: Any, path: Path, tf: dict[str, Any], setup: Any) -> None:
+    """Per input: the 5-95 % band and median of y over the family, and a histogram of the
+    settling time (step of r) or of the peak |y| (step of d)."""
+    names = list(tf["responses"])
+    fig, axes = plt.subplots(len(names), 2, figsize=(10, 3.6 * len(names)),
+                             layout="constrained", squeeze=False)
+    for row, name in zip(axes, names, strict=True):
+        fam = tf["responses"][name]
+        y = fam.output("y")
+        lo, mid, hi = np.percentile(y, TIME_FAMILY_PERCENTILES, axis=0)
+        row[0].fill_between(fam.t, lo, hi, alpha=0.3, label="5-95 % of the family")
+        row[0].plot(fam.t, mid, lw=1.2, label="median")
+        row[0].set_xlabel("time [s]")
+        row[0].set_ylabel("velocity y")
+        row[0].set_title(f"step of {name}: {len(fam.labels)} plants ({tf['spec'].family})")
+        row[0].grid(True, alpha=0.3)
+        row[0].legend(loc="best")
+        info = fam.step_info()
+        values = info.settling_time if name == "r" else info.peak
+        values = values[np.isfinite(values)]
+        row[1].hist(values, bins=40)
+        row[1].set_xlabel("2 % settling time [s]" if name == "r" else "peak |y|")
+        row[1].set_ylabel("plants")
+        row[1].grid(True, alpha=0.3)
+    fig.suptitle(f"{setup.config.source}: step responses over the plant family")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def write_tables(out: Path, result: dict[str, Any], setup: Any) -> None:
     """``margins.csv``, ``vm_map.csv`` and ``robustness_<family>.csv``."""
     lines = ["loop,stable,gain_margin_lower,gain_margin_upper,phase_margin_deg,"
@@ -132,6 +190,8 @@ def write_tables(out: Path, result: dict[str, Any], setup: Any) -> None:
                 str(bool(rob.small_gain[i])).lower(), str(bool(rob.stable[i])).lower(),
             ]))
         (out / f"robustness_{name}.csv").write_text("\n".join(rows) + "\n", encoding="utf-8")
+    if "time_family" in result:
+        _write_time_family(out, result["time_family"])
 
 
 def _cell(value: Any) -> str:
@@ -186,6 +246,8 @@ def write_figures(out: Path, result: dict[str, Any], setup: Any) -> None:
         _vm_map_figure(plt, out / "vm_map.png", vm, setup)
     if result["robustness"]:
         _robustness_figure(plt, out / "robustness.png", result["robustness"], setup)
+    if "time_family" in result:
+        _time_family_figure(plt, out / "time_family.png", result["time_family"], setup)
 
 
 def _robustness_figure(plt: Any, path: Path, robustness: dict[str, Any], setup: Any) -> None:

@@ -72,7 +72,26 @@ def analyse(setup: Any, progress: Progress) -> dict[str, Any]:
     result["robustness"] = {
         family: _robustness(setup, family, omega, progress) for family in cfg.analysis.families
     }
+    if cfg.analysis.time_family is not None:
+        result["time_family"] = _time_family(setup, progress)
     return result
+
+
+def _time_family(setup: Any, progress: Progress) -> dict[str, Any]:
+    """[analysis.time_family]: exact step responses over the family, per input stepped."""
+    from .. import analysis as an
+
+    cfg = setup.config
+    spec = cfg.analysis.time_family
+    members = _family_members(setup, spec.family, spec.n, spec.seed)
+    n = int(round(cfg.simulation.horizon / cfg.simulation.dt))
+    t = np.linspace(0.0, n * cfg.simulation.dt, n + 1)
+    out = {"spec": spec, "family": members, "responses": {}}
+    for name in spec.responses:
+        out["responses"][name] = an.family_step_responses(
+            setup.controller, members, t, H=setup.H, input=name,
+            progress=progress.callback(f"time family, step of {name}"))
+    return out
 
 
 def _vm_map(setup: Any, progress: Progress) -> Any:
@@ -86,8 +105,10 @@ def _vm_map(setup: Any, progress: Progress) -> Any:
                                 chunks=chunks)
 
 
-def _family_members(setup: Any, family: str) -> Any:
-    """The family built by :mod:`smithpred.analysis` from [plant.uncertainty]."""
+def _family_members(setup: Any, family: str, n: int | None = None,
+                    seed: int | None = None) -> Any:
+    """The family built by :mod:`smithpred.analysis` from [plant.uncertainty] (Monte-Carlo
+    size and seed of [analysis.robustness] unless given)."""
     from .. import analysis as an
     from ..config import ConfigError, Issue
     from ..errors import SmithPredError
@@ -100,8 +121,9 @@ def _family_members(setup: Any, family: str) -> Any:
             return an.one_at_a_time(setup.model, rel=rel)
         if family == "corners":
             return an.corners(setup.model, rel=rel)
-        return an.monte_carlo(setup.model, rel=rel, n=cfg.analysis.monte_carlo_n,
-                              seed=cfg.analysis.seed)
+        return an.monte_carlo(setup.model, rel=rel,
+                              n=cfg.analysis.monte_carlo_n if n is None else n,
+                              seed=cfg.analysis.seed if seed is None else seed)
     except SmithPredError as exc:
         raise ConfigError(cfg.source, [Issue("plant.uncertainty", f"{family}: {exc}")]) from None
 
@@ -159,6 +181,24 @@ def _print(summary: dict[str, Any]) -> None:
                   + (" ..." if len(rob["unstable_members"]) > 8 else ""))
 
 
+def _print_time_family(summary: dict[str, Any]) -> None:
+    tf = summary.get("time_family")
+    if not tf:
+        return
+    for name, resp in tf["responses"].items():
+        p = resp["percentiles"]
+        q = ", ".join(f"{v:g}" for v in tf["percentiles"])
+        print(f"time family ({tf['family']}, {tf['members']} plants), step of {name}, "
+              f"percentiles {q}:")
+        for key, label in (("settling_time", "settling time [s]"),
+                           ("overshoot_pct", "overshoot [%]"), ("peak", "peak |y|"),
+                           ("peak_torque", "peak torque |u|")):
+            if all(v is None for v in p[key]):
+                continue
+            print(f"  {label:<20}" + "".join("        none" if v is None else f"{v:12.4g}"
+                                             for v in p[key]))
+
+
 def run(args: argparse.Namespace) -> int:
     problem = check_out(args.out, "analyze")
     if problem:
@@ -176,6 +216,7 @@ def run(args: argparse.Namespace) -> int:
         print_json(summary)
     else:
         _print(summary)
+        _print_time_family(summary)
         print(f"wrote analysis.json, tables and figures to {out}")
     return 0
 
@@ -192,4 +233,8 @@ def _summary(result: dict[str, Any]) -> dict[str, Any]:
     summary["robustness"] = {
         f: robustness_json(*pair) for f, pair in result["robustness"].items()
     }
+    if "time_family" in result:
+        from .analysis_output import time_family_json
+
+        summary["time_family"] = time_family_json(result["time_family"])
     return summary

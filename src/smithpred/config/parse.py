@@ -47,6 +47,7 @@ from .schema import (
     SignalSpec,
     SimulationSpec,
     SinusoidSpec,
+    TimeFamilySpec,
     UncertaintySpec,
 )
 
@@ -525,9 +526,44 @@ def _analysis(table: Table | None, issues: Issues) -> AnalysisSpec | None:
                         required=False, default=200)
         seed = rob.integer("seed", greater(0, strict=False), required=False, default=0)
         rob.finish()
+    time_family = _time_family(table.table("time_family"), issues)
     table.finish()
     bad = frequencies is None or n is None or seed is None
     bad = bad or (vm is not None and (vm_K is None or vm_Td is None))
-    if bad:
+    if bad or time_family is False:
         return None
-    return AnalysisSpec(frequencies, vm_K, vm_Td, families, n, seed)
+    return AnalysisSpec(frequencies, vm_K, vm_Td, families, n, seed, time_family or None)
+
+
+# [analysis.time_family] (issue 14): exact step responses over a plant family
+TIME_FAMILY_RESPONSES = ("r", "d")
+
+
+def _time_family(table: Table | None, issues: Issues) -> TimeFamilySpec | None | bool:
+    """The time-domain family study; None when absent, False when invalid."""
+    if table is None:
+        return None
+    family = table.raw("family")
+    allowed = "one of " + ", ".join(map(format_value, FAMILIES))
+    if family is None:
+        family = "monte_carlo"
+    elif family not in FAMILIES:
+        issues.bad_value(table.child_path("family"), family, f"must be {allowed}")
+        family = None
+    n = table.integer("n", Check(lambda v: 1 <= v <= 1_000_000, "must be in 1..1000000"),
+                      required=False, default=1000)
+    seed = table.integer("seed", greater(0, strict=False), required=False, default=0)
+    raw = table.raw("responses")
+    responses: tuple[str, ...] | None = ("r",)
+    inputs = "an array of " + ", ".join(map(format_value, TIME_FAMILY_RESPONSES))
+    if raw is not None:
+        if (not isinstance(raw, list) or not raw
+                or not all(r in TIME_FAMILY_RESPONSES for r in raw)):
+            issues.bad_value(table.child_path("responses"), raw, f"must be {inputs}")
+            responses = None
+        else:
+            responses = tuple(dict.fromkeys(raw))
+    table.finish()
+    if None in (family, n, seed, responses):
+        return False
+    return TimeFamilySpec(family, n, seed, responses)

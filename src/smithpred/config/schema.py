@@ -209,9 +209,22 @@ class SimulationSpec:
 
 
 @dataclass(frozen=True)
+class TimeFamilySpec:
+    """``[analysis.time_family]``: exact step responses over a plant family (issue 14) —
+    the family kind (one of FAMILIES), its Monte-Carlo size and seed, and the inputs stepped
+    ("r" and/or "d"), over the [simulation] horizon and dt."""
+
+    family: str
+    n: int
+    seed: int
+    responses: tuple[str, ...]
+
+
+@dataclass(frozen=True)
 class AnalysisSpec:
-    """Frequency grid (rad/s), the VM-map grids over the true K and Td (None: no map), and the
-    robustness families (with the Monte-Carlo sample count and seed)."""
+    """Frequency grid (rad/s), the VM-map grids over the true K and Td (None: no map), the
+    robustness families (with the Monte-Carlo sample count and seed) and the time-domain
+    family study (None: none)."""
 
     frequencies: tuple[float, ...]
     vm_map_K: tuple[float, ...] | None
@@ -219,6 +232,7 @@ class AnalysisSpec:
     families: tuple[str, ...]
     monte_carlo_n: int
     seed: int
+    time_family: TimeFamilySpec | None = None
 
 
 @dataclass(frozen=True)

@@ -313,12 +313,12 @@ def _stepping_matrices(sys: Members, m: int, fractional: np.ndarray, aslot: np.n
                     for N in (N0, N1):
                         N[:, ri, uk1] += qu
                         N[:, ri, uk] -= qu
-                N0[:, ri] += np.einsum("pj,pjl->pl", qw, WL[:, l])
-                N1[:, ri] += np.einsum("pj,pjl->pl", qw, WR[:, l])
+                N0[:, ri] += (qw[:, None, :] @ WL[:, l])[:, 0]
+                N1[:, ri] += (qw[:, None, :] @ WR[:, l])[:, 0]
     Nout = np.zeros((npm, ny, L))
     Nout[:, :, :n] = sys.C1
     Nout[:, :, uk] = sys.D11
-    Nout += np.einsum("poj,pjl->pol", sys.D12, WL[:, 0])
+    Nout += sys.D12 @ WL[:, 0]
     return {"Mx": Mx, "N0": N0, "N1": N1, "Nout": Nout}
 
 
