@@ -17,6 +17,7 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
+from bench_simulate import _blas_threads
 
 import smithpred as sp
 
@@ -44,7 +45,17 @@ def _cold(repeat: int = 5) -> np.ndarray:
     return np.median(np.array(rows), axis=0)
 
 
+def _one_blas_thread() -> None:
+    """Worker initialiser: OpenBLAS with one thread (see bench_simulate._blas_threads)."""
+    _blas_threads(1).__enter__()
+
+
 def main() -> str:
+    with _blas_threads(1):
+        return _main()
+
+
+def _main() -> str:
     arm = sp.FlexibleArm.thesis()
     d3 = sp.design.constant_sinusoid_rejection(a=1.0, e=2.0, f=3.0, omega_d=1.5, Td_hat=0.2)
     cv = sp.SmithPredictor(d3, 20.0, 0.2, modes_hat=arm, eps=1e-3)
@@ -56,7 +67,7 @@ def main() -> str:
     t0 = time.perf_counter()
     serial = sp.family_step_responses(cv, fam, t, H=H)
     t_serial = time.perf_counter() - t0
-    with ProcessPoolExecutor(2) as pool:
+    with ProcessPoolExecutor(2, initializer=_one_blas_thread) as pool:
         sp.family_step_responses(cv, sp.monte_carlo(arm, 0.2, n=64, seed=1), t, H=H,
                                  executor=pool)  # start and warm the workers
         t0 = time.perf_counter()
@@ -78,7 +89,9 @@ def main() -> str:
         f"`family_step_responses` of design 2.3.3 over a ±20 % Monte Carlo family of the thesis "
         f"arm ({n} plants, seed 0; every plant delay off the grid, so the fractional-delay path), "
         "unit step of r, 20 s on 2001 points; one run each (the machine's 2 cores are shared "
-        "with other jobs).",
+        "with other jobs), OpenBLAS limited to one thread in every process (with its default "
+        "threads on a loaded 2-core machine, scipy's matrix exponential of the 38 × 38 Van "
+        "Loan blocks slows the set-up many-fold).",
         "",
         "| method | time (s) | plants/s | notes |",
         "|---|---|---|---|",

@@ -21,6 +21,7 @@ Every derivative is stored scaled, ``h^r z^{(r)}``. Discontinuities that travel 
 from __future__ import annotations
 
 import hashlib
+import threading
 from collections import OrderedDict
 from dataclasses import dataclass
 from functools import lru_cache
@@ -398,6 +399,7 @@ def discretise(sys: DelayLTI | Members, h: float, m: int = HERMITE_ORDER,
 
 _CACHE: OrderedDict = OrderedDict()
 _CACHE_SIZE = 32
+_CACHE_LOCK = threading.Lock()
 
 
 def _system_key(sys: DelayLTI) -> bytes:
@@ -417,12 +419,14 @@ def cached(kind: str, sys: DelayLTI, *args):
     a benchmark, a figure with several inputs) then skip the matrix exponentials.
     """
     key = (kind, _system_key(sys), args)
-    hit = _CACHE.get(key)
-    if hit is not None:
-        _CACHE.move_to_end(key)
-        return hit
+    with _CACHE_LOCK:
+        hit = _CACHE.get(key)
+        if hit is not None:
+            _CACHE.move_to_end(key)
+            return hit
     value = choose_step(sys, *args) if kind == "step" else discretise(sys, *args)
-    _CACHE[key] = value
-    while len(_CACHE) > _CACHE_SIZE:
-        _CACHE.popitem(last=False)
+    with _CACHE_LOCK:
+        _CACHE[key] = value
+        while len(_CACHE) > _CACHE_SIZE:
+            _CACHE.popitem(last=False)
     return value
