@@ -81,3 +81,13 @@ def test_bad_arguments_and_limits(cv_233, family, arm):
     with pytest.raises(WorkLimitError) as info:
         sp.family_step_responses(cv_233, family, T, limits=sp.Limits(max_simulation_steps=3000))
     assert info.value.unit == "internal steps"
+
+
+def test_whole_and_fractional_plant_delays_in_one_batch(cv_233, arm):
+    # Td = 0.2 and K changed: the plant delay on the 5 ms grid; Td = 0.2123: between steps
+    arms = [arm, arm.with_parameters(Td=0.2123), arm.with_parameters(K=25.0)]
+    t = np.linspace(0.0, 10.0, 1001)
+    fam = sp.family_step_responses(cv_233, arms, t)
+    for i, a in enumerate(arms):
+        ref = sp.step_response(sp.velocity_loop(a, cv_233), t)
+        np.testing.assert_allclose(fam.y[i], ref.y, rtol=0, atol=1e-12)
