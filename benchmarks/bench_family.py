@@ -45,9 +45,15 @@ def _cold(repeat: int = 5) -> np.ndarray:
     return np.median(np.array(rows), axis=0)
 
 
+_WORKER_LIMIT = []
+
+
 def _one_blas_thread() -> None:
-    """Worker initialiser: OpenBLAS with one thread (see bench_simulate._blas_threads)."""
-    _blas_threads(1).__enter__()
+    """Worker initialiser: OpenBLAS with one thread (see bench_simulate._blas_threads); the
+    context is kept open for the worker's life."""
+    limit = _blas_threads(1)
+    limit.__enter__()
+    _WORKER_LIMIT.append(limit)
 
 
 def main() -> str:
