@@ -11,6 +11,7 @@
 
 from __future__ import annotations
 
+import resource
 import subprocess
 import sys
 import time
@@ -70,15 +71,18 @@ def _main() -> str:
     n = 10_000
     fam = sp.monte_carlo(arm, 0.2, n=n, seed=0)
     sp.family_step_responses(cv, sp.monte_carlo(arm, 0.2, n=2, seed=1), t, H=H)  # warm up
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     serial = sp.family_step_responses(cv, fam, t, H=H)
-    t_serial = time.perf_counter() - t0
+    t_serial, c_serial = time.perf_counter() - t0, time.process_time() - c0
+    children = resource.getrusage(resource.RUSAGE_CHILDREN)
     with ProcessPoolExecutor(2, initializer=_one_blas_thread) as pool:
         sp.family_step_responses(cv, sp.monte_carlo(arm, 0.2, n=64, seed=1), t, H=H,
                                  executor=pool)  # start and warm the workers
         t0 = time.perf_counter()
         par = sp.family_step_responses(cv, fam, t, H=H, executor=pool)
         t_par = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    c_workers = (after.ru_utime + after.ru_stime) - (children.ru_utime + children.ru_stime)
     identical = bool(np.array_equal(serial.y, par.y))
     k = 50
     t0 = time.perf_counter()
@@ -102,9 +106,12 @@ def _main() -> str:
         "| method | time (s) | plants/s | notes |",
         "|---|---|---|---|",
         f"| serial, one core | {t_serial:.2f} | {n / t_serial:.0f} | goal ≥ 2000 plants/s "
-        f"({'met' if n / t_serial >= 2000 else 'not met'}) |",
+        f"({'met' if n / t_serial >= 2000 else 'not met'}); {c_serial:.1f} s of CPU: "
+        f"{n / c_serial:.0f} plants per CPU-second |",
         f"| 2 processes (ProcessPoolExecutor) | {t_par:.2f} | {n / t_par:.0f} | "
-        f"{t_serial / t_par:.2f}× serial; results {'identical' if identical else 'DIFFER'} |",
+        f"{t_serial / t_par:.2f}× serial; results {'identical' if identical else 'DIFFER'}; "
+        f"workers' CPU {c_workers:.1f} s (start-up and a 64-plant warm-up included): "
+        f"{n / c_workers:.0f} plants per CPU-second |",
         f"| plant by plant: step_response(velocity_loop(member)) | {t_one * n:.1f} (est.) | "
         f"{1 / t_one:.0f} | {k} plants timed; max difference to the family run {err:.1e} |",
         f"| percentiles of settling/rise/overshoot/peak/peak torque | {t_info:.2f} | | |",

@@ -30,7 +30,7 @@ PERCENTILES = (5.0, 50.0, 95.0)
 
 def members(ctx: ThesisContext) -> int:
     """Monte-Carlo family size (smaller with ``--quick``)."""
-    return 50 if ctx.settings.quick else 250
+    return 40 if ctx.settings.quick else 150
 
 
 def build(ctx: ThesisContext) -> Item:
