@@ -21,13 +21,13 @@ Every derivative is stored scaled, ``h^r z^{(r)}``. Discontinuities that travel 
 from __future__ import annotations
 
 import hashlib
+import threading
 from collections import OrderedDict
 from dataclasses import dataclass
 from functools import lru_cache
 from math import comb, factorial
 
 import numpy as np
-from scipy.linalg import expm
 
 from ..lti import DelayLTI
 
@@ -160,6 +160,8 @@ def _gamma(A: np.ndarray, blocks: list[tuple[np.ndarray, int]], length: float,
         chain = np.arange(col, col + (q - 1) * nb)
         M[chain, chain + nb] = 1.0
         col += q * nb
+    from scipy.linalg import expm  # lazily: scipy is not needed to import smithpred
+
     E = expm(M) if size else M
     out = []
     for (B, q), c0 in zip(blocks, starts, strict=True):
@@ -312,12 +314,12 @@ def _stepping_matrices(sys: Members, m: int, fractional: np.ndarray, aslot: np.n
                     for N in (N0, N1):
                         N[:, ri, uk1] += qu
                         N[:, ri, uk] -= qu
-                N0[:, ri] += np.einsum("pj,pjl->pl", qw, WL[:, l])
-                N1[:, ri] += np.einsum("pj,pjl->pl", qw, WR[:, l])
+                N0[:, ri] += (qw[:, None, :] @ WL[:, l])[:, 0]
+                N1[:, ri] += (qw[:, None, :] @ WR[:, l])[:, 0]
     Nout = np.zeros((npm, ny, L))
     Nout[:, :, :n] = sys.C1
     Nout[:, :, uk] = sys.D11
-    Nout += np.einsum("poj,pjl->pol", sys.D12, WL[:, 0])
+    Nout += sys.D12 @ WL[:, 0]
     return {"Mx": Mx, "N0": N0, "N1": N1, "Nout": Nout}
 
 
@@ -397,6 +399,7 @@ def discretise(sys: DelayLTI | Members, h: float, m: int = HERMITE_ORDER,
 
 _CACHE: OrderedDict = OrderedDict()
 _CACHE_SIZE = 32
+_CACHE_LOCK = threading.Lock()
 
 
 def _system_key(sys: DelayLTI) -> bytes:
@@ -416,12 +419,14 @@ def cached(kind: str, sys: DelayLTI, *args):
     a benchmark, a figure with several inputs) then skip the matrix exponentials.
     """
     key = (kind, _system_key(sys), args)
-    hit = _CACHE.get(key)
-    if hit is not None:
-        _CACHE.move_to_end(key)
-        return hit
+    with _CACHE_LOCK:
+        hit = _CACHE.get(key)
+        if hit is not None:
+            _CACHE.move_to_end(key)
+            return hit
     value = choose_step(sys, *args) if kind == "step" else discretise(sys, *args)
-    _CACHE[key] = value
-    while len(_CACHE) > _CACHE_SIZE:
-        _CACHE.popitem(last=False)
+    with _CACHE_LOCK:
+        _CACHE[key] = value
+        while len(_CACHE) > _CACHE_SIZE:
+            _CACHE.popitem(last=False)
     return value

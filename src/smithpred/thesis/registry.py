@@ -42,6 +42,7 @@ ENTRY_MODULES: tuple[str, ...] = (
     "fig_load_sine",
     "fig_digital",
     "fig_identify",
+    "fig_family_time",
 )
 
 
