@@ -38,6 +38,7 @@ from .simulate import (
     step_info,
     step_response,
 )
+from .tune import TuneResult, tune
 
 try:
     __version__ = version("smithpred")
@@ -81,3 +82,4 @@ __all__ = [
     "vstack",
 ]
 __all__ += ["analysis", *analysis.__all__]
+__all__ += ["TuneResult", "tune"]

@@ -19,6 +19,7 @@ __all__ = [
     "InvalidSystemError",
     "WorkLimitError",
     "ModellingAssumptionWarning",
+    "InfeasibleTuningError",
 ]
 
 
@@ -108,3 +109,23 @@ class WorkLimitError(SmithPredError, ValueError):
 
 class ModellingAssumptionWarning(UserWarning):
     """Parameters break a modelling assumption of the thesis but are still usable."""
+
+
+class InfeasibleTuningError(SmithPredError, ValueError):
+    """No candidate of a tuning run met every constraint (:func:`smithpred.tune`).
+
+    Attributes
+    ----------
+    constraint : str
+        The binding constraint (the worst-violated one at the candidate closest to feasibility).
+    value, bound : float
+        Its value there and its bound.
+    """
+
+    def __init__(self, constraint: str, value: float, bound: float, detail: str) -> None:
+        self.constraint = constraint
+        self.value = value
+        self.bound = bound
+        super().__init__(f"no feasible design found: constraint {constraint!r} is binding "
+                         f"(best value {value:.6g} against bound {bound:.6g}; {detail}); relax it "
+                         "or widen the bounds")
