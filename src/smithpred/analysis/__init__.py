@@ -25,6 +25,7 @@ from .uncertainty import (
     robust_stability,
 )
 from .vmmap import VectorMarginMap, vector_margin_map
+from .weight import uncertainty_envelope, uncertainty_weight
 
 __all__ = [
     "GainCrossover",
@@ -52,4 +53,6 @@ __all__ = [
     "robust_stability",
     "stability_report",
     "vector_margin_map",
+    "uncertainty_envelope",
+    "uncertainty_weight",
 ]

@@ -5,12 +5,23 @@ Each module lists its public names in ``__all__``; this package re-exports them 
 module: its name in the first import, its star import, and its ``__all__`` in the list at the end.
 """
 
-from . import benchmark, implementation, interpolation, position, reference, smith, velocity, youla
+from . import (
+    benchmark,
+    implementation,
+    interpolation,
+    position,
+    reference,
+    robust,
+    smith,
+    velocity,
+    youla,
+)
 from .benchmark import *  # noqa: F403
 from .implementation import *  # noqa: F403
 from .interpolation import *  # noqa: F403
 from .position import *  # noqa: F403
 from .reference import *  # noqa: F403
+from .robust import *  # noqa: F403
 from .smith import *  # noqa: F403
 from .velocity import *  # noqa: F403
 from .youla import *  # noqa: F403
@@ -24,4 +35,5 @@ __all__ = [
     *implementation.__all__,
     *position.__all__,
     *benchmark.__all__,
+    *robust.__all__,
 ]
