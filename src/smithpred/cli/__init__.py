@@ -14,7 +14,8 @@ from collections.abc import Sequence
 from ..errors import SmithPredError
 
 #: Modules (relative to this package) that register sub-commands, in help order.
-COMMAND_MODULES = ("plant", "init_cmd", "design_cmd", "simulate_cmd", "analyze_cmd", "reproduce")
+COMMAND_MODULES = ("plant", "init_cmd", "design_cmd", "simulate_cmd", "analyze_cmd", "reproduce",
+                   "tune_cmd")
 
 
 def build_parser() -> argparse.ArgumentParser:

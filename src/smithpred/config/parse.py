@@ -49,6 +49,7 @@ from .schema import (
     SinusoidSpec,
     UncertaintySpec,
 )
+from .tune import parse_tune
 
 __all__ = ["load_config", "parse_config"]
 
@@ -124,6 +125,7 @@ def parse_config(text: str, source: str = "<string>") -> ArmConfig:
     filt = _filter(root.table("filter"))
     simulation = _simulation(root.table("simulation"), issues)
     analysis = _analysis(root.table("analysis"), issues)
+    tune = parse_tune(root.table("tune"))
     root.finish()
     complete = plant and uncertainty and len(uncertainty.relative) == len(plant.parameter_names())
     if analysis and analysis.families and complete and not any(uncertainty.relative.values()):
@@ -145,6 +147,7 @@ def parse_config(text: str, source: str = "<string>") -> ArmConfig:
         simulation=simulation,
         analysis=analysis,
         source=source,
+        tune=tune,
     )
 
 

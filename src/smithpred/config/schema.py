@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 __all__ = [
     "ArmConfig",
@@ -235,3 +235,4 @@ class ArmConfig:
     simulation: SimulationSpec
     analysis: AnalysisSpec
     source: str
+    tune: Any = None  # the [tune] table (config.tune.TuneSpec), None when absent

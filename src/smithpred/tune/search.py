@@ -259,7 +259,8 @@ def tune(plant: Any, kind: str, *, fixed: Mapping[str, Any] | None = None,
     progress : callable(done, total), optional
         Called after each batch of evaluations.
     maxiter, popsize : int
-        Differential-evolution budget: about ``popsize · len(free) · (maxiter + 1)`` evaluations.
+        Differential-evolution budget: ``(maxiter + 1)`` generations of ``popsize · len(free)``
+        candidates (rounded up to a power of 2, the Sobol initialisation), then the polish.
     limits : Limits, optional
 
     Returns
@@ -291,7 +292,8 @@ def tune(plant: Any, kind: str, *, fixed: Mapping[str, Any] | None = None,
         raise InvalidParameterError("seed", seed, "must be an integer")
     dim = len(problem.names)
     polish = min(15 * dim, 2 * popsize * dim)
-    total = popsize * dim * (maxiter + 1) + polish
+    npop = 2 ** math.ceil(math.log2(popsize * dim))  # a Sobol population is a power of 2
+    total = npop * (maxiter + 1) + polish
     lim = _limits.DEFAULT_LIMITS if limits is None else limits
     _limits.check_work("maxiter", maxiter, total * 4000, lim.max_grid_points,
                        "frequency points", "lower maxiter or popsize")
