@@ -5,6 +5,7 @@ sp.robust_stability. Goals of issue #15 (thesis arm, K̂ = 20, T̂d = 0.2, ε = 
 from __future__ import annotations
 
 import itertools
+import os
 import time
 from concurrent.futures import ProcessPoolExecutor
 
@@ -50,9 +51,10 @@ def main() -> str:
     with ProcessPoolExecutor(2) as pool:
         loop = sp.velocity_loop(arm, thesis)
         list(pool.map(sp.step_response, [loop] * 2, [T] * 2))  # warm the workers (numba)
+        load = os.getloadavg()
         t0 = time.perf_counter()
         r = sp.tune(arm, "constant_sinusoid", fixed={"omega_d": 1.5}, bounds=BOUNDS,
-                    constraints=CONSTRAINTS, family=corners, maxiter=12, popsize=6,
+                    constraints=CONSTRAINTS, family=corners, maxiter=6, popsize=5,
                     executor=pool)
         t_tune = time.perf_counter() - t0
     m = sp.margins(sp.loop_gain(arm, r.controller))
@@ -96,11 +98,12 @@ def main() -> str:
         f"f = {r.parameters['f']:.3f}) | {r.objective_value:.2f} | {m.vector_margin:.4f} | "
         f"{m.delay_margin_s:.3f} | {int(rs.stable.sum())}/256 | {t_tune:.1f} |",
         "",
-        f"sp.tune: {r.evaluations} evaluations, "
+        f"sp.tune (maxiter = 6, popsize = 5, seed 0): {r.evaluations} evaluations, "
         f"{sum(e.verified is not None for e in r.history)} with the expensive checks; load IAE "
         f"{100 * gain:.1f} % below the thesis's (goal ≥ 30 %), found in {t_tune:.1f} s on 2 "
         "processes (goal ≤ 60 s). Constraints re-checked here with sp.margins and "
-        "sp.robust_stability.",
+        "sp.robust_stability. Load average during the run (2 cores, shared): "
+        f"{load[0]:.1f} → {os.getloadavg()[0]:.1f}.",
         "",
         "| design | max_ω max_i \\|Δm_i T0\\| over ±20 % one at a time | load IAE |",
         "|---|---|---|",

@@ -8,6 +8,7 @@ on any ``concurrent.futures.Executor``.
 """
 
 from .families import PlantFamily, arm_response, corners, monte_carlo, one_at_a_time
+from .level import StabilityLevel, stability_level
 from .loops import (
     complementary_sensitivity,
     disturbance_magnitude,
@@ -53,6 +54,8 @@ __all__ = [
     "robust_stability",
     "stability_report",
     "vector_margin_map",
+    "StabilityLevel",
+    "stability_level",
     "uncertainty_envelope",
     "uncertainty_weight",
 ]

@@ -40,6 +40,7 @@ ENTRY_MODULES: tuple[str, ...] = (
     "fig_3_14",
     "fig_load_step",
     "fig_load_sine",
+    "beyond_tune",
 )
 
 
