@@ -80,7 +80,9 @@ def build(ctx: ThesisContext) -> Item:
     ax.bar(np.arange(3) + 0.2, [robust[n]["level_exact"] for n in names], 0.4,
            label="largest uniform level, exactly stable")
     ax.set_xticks(np.arange(3), names)
-    style_axes(ax, "", "")
+    ax.set_ylim(0.0, 1.2)
+    style_axes(ax, "", "", legend=False)
+    ax.legend(fontsize="small", loc="upper center", ncol=1, framealpha=0.85)
     gain = 1 - tuned["iae"] / base["iae"]
     rows = [
         claim_row("Ch. 4: optimising the parameters for other measures is possible (tuned "

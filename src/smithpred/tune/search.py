@@ -179,7 +179,7 @@ class _Search:
         return total
 
     def __call__(self, X: np.ndarray) -> np.ndarray:
-        X = np.atleast_2d(np.asarray(X, dtype=float).T).T if X.ndim == 1 else X
+        X = np.asarray(X, dtype=float)  # (parameters, candidates)
         tasks = [(self.problem, tuple(map(float, X[:, j]))) for j in range(X.shape[1])]
         if self.executor is None:
             results = [cheap(t) for t in tasks]
