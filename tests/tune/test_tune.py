@@ -145,3 +145,24 @@ def test_family_of_wrong_plant_type():
         sp.tune(ARM, "constant", constraints={"robust": True}, family=[ARM])
     with pytest.raises(InvalidSystemError):
         sp.tune(sp.tf([1], [1, 0]), "constant")
+
+
+def test_sine_objective_and_torque_constraints():
+    r = sp.tune(ARM, "constant_sinusoid", fixed={"omega_d": 1.5}, bounds=BOUNDS,
+                objective="load_sine_iae",
+                constraints={"noise_to_torque": 60.0, "peak_torque": 40.0}, maxiter=0,
+                popsize=2)
+    cv = r.controller
+    loop = sp.velocity_loop(ARM, cv)
+    u = np.zeros((2, TIME.size))
+    u[1] = np.sin(1.5 * TIME)
+    y = sp.simulate(loop, TIME, u).output("y")
+    assert sp.iae(TIME, y) == pytest.approx(r.objective_value, rel=1e-9)
+    checks = {c.name: c for c in r.constraints}
+    torque = sp.step_response(loop, TIME, input="r").output("u")
+    assert checks["peak_torque"].value == pytest.approx(np.max(np.abs(torque)), rel=1e-12)
+    assert np.max(np.abs(torque)) <= 40.0
+    w = np.geomspace(1e-2, 1e4, 20001)
+    G = sp.loop_gain(ARM, cv).frequency_response(w)
+    dense = np.max(np.abs(cv.Cv.frequency_response(w) / (1 + G)))
+    assert dense <= checks["noise_to_torque"].value * (1 + 1e-9) <= 60.0 * (1 + 1e-9)
