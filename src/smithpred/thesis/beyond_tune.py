@@ -6,8 +6,8 @@ all 256 corners of the ±20 % box; unit load-step responses. Right: the robust Q
 (:func:`smithpred.design.robust_internal_model_design`, W from :func:`smithpred.uncertainty_weight`
 of the one-at-a-time ±20 % family, Wp = 0.33/s) next to the thesis's designs: max_ω |Δm T0| over
 that family and the largest uniform uncertainty level (:func:`smithpred.stability_level`).
-``--quick`` runs the tuner with a smaller budget (20 evaluations instead of 72) and bisects the
-levels to 0.1 instead of 0.02.
+``--quick`` runs the tuner with a smaller budget (20 evaluations instead of 72) and leaves the
+levels out (they take a bisection of exact verdicts per design).
 """
 
 from __future__ import annotations
@@ -57,13 +57,13 @@ def build(ctx: ThesisContext) -> Item:
                                             performance_weight=tf([0.33], [1, 0]), order=7)
     controllers = {"2.3.2": ctx.controllers["2.3.2"], "2.3.3": ctx.controllers["2.3.3"],
                    "robust Q": ctx.smith(d)}
-    tol = 0.1 if quick else 0.02
     robust = {}
     for name, c in controllers.items():
         rs = analysis.robust_stability(c, arm, single, curves=False)
-        lvl = analysis.stability_level(c, arm, tol=tol)
-        robust[name] = {"peak": float(np.max(rs.peak)), "level_exact": lvl.exact,
-                        "level_small_gain": lvl.small_gain,
+        lvl = None if quick else analysis.stability_level(c, arm, tol=0.02)
+        robust[name] = {"peak": float(np.max(rs.peak)),
+                        "level_exact": None if lvl is None else lvl.exact,
+                        "level_small_gain": None if lvl is None else lvl.small_gain,
                         "iae": _summary(ctx, c, t)["iae"] if name == "robust Q" else None}
     robust["robust Q"]["gamma"] = d.coefficients["gamma"]
     fig, axes = new_figure(1, 2, width=12.0, height=4.2)
@@ -77,8 +77,9 @@ def build(ctx: ThesisContext) -> Item:
     names = list(robust)
     ax.bar(np.arange(3) - 0.2, [robust[n]["peak"] for n in names], 0.4,
            label="max |Δm T0|, ±20 % one at a time")
-    ax.bar(np.arange(3) + 0.2, [robust[n]["level_exact"] for n in names], 0.4,
-           label="largest uniform level, exactly stable")
+    if not quick:
+        ax.bar(np.arange(3) + 0.2, [robust[n]["level_exact"] for n in names], 0.4,
+               label="largest uniform level, exactly stable")
     ax.set_xticks(np.arange(3), names)
     ax.set_ylim(0.0, 1.2)
     style_axes(ax, "", "", legend=False)
@@ -96,9 +97,9 @@ def build(ctx: ThesisContext) -> Item:
         claim_row("Ch. 4: with a bound on Δm, H∞ techniques can modify C0 (robust Q vs "
                   "2.3.3)", "possible (not done)",
                   f"max |Δm T0| {fmt(robust['robust Q']['peak'], 3)} vs "
-                  f"{fmt(robust['2.3.3']['peak'], 3)}; uniform level "
-                  f"{fmt(robust['robust Q']['level_exact'], 3)} vs "
-                  f"{fmt(robust['2.3.3']['level_exact'], 3)}",
+                  f"{fmt(robust['2.3.3']['peak'], 3)}" + ("" if quick else
+                  f"; uniform level {fmt(robust['robust Q']['level_exact'], 3)} vs "
+                  f"{fmt(robust['2.3.3']['level_exact'], 3)}"),
                   robust["robust Q"]["peak"] < robust["2.3.3"]["peak"],
                   why="The robust design does not lower max |Δm T0|."),
     ]
@@ -110,8 +111,8 @@ def build(ctx: ThesisContext) -> Item:
             "exact stability of the 256 corners of ±20 % (settling times of a setpoint step "
             f"without filter: {fmt(base['settling'], 3)} s and {fmt(tuned['settling'], 3)} s). "
             "Right: max_ω |Δm T0| over the one-at-a-time ±20 % family and the largest uniform "
-            "level ρ (every parameter ±ρ alone) with every member exactly stable, for 2.3.2, "
-            "2.3.3 and the convex robust Q design (γ = max |W T0| = "
+            "level ρ (every parameter ±ρ alone) with every member exactly stable (full run "
+            "only), for 2.3.2, 2.3.3 and the convex robust Q design (γ = max |W T0| = "
             f"{fmt(robust['robust Q']['gamma'], 3)} with the rational bound W)."),
         data=DataTable.from_columns({"t": t, "y_2_3_3": base["y"], "y_tuned": tuned["y"]}),
         figure=fig,
