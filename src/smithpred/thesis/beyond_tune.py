@@ -75,7 +75,7 @@ def build(ctx: ThesisContext) -> Item:
     style_axes(ax, "time (s)", "y, unit load step (rad/s)")
     ax = axes[0, 1]
     names = list(robust)
-    ax.bar(np.arange(3) - 0.2, [robust[n]["peak"] for n in names], 0.4,
+    ax.bar(np.arange(3) - (0.0 if quick else 0.2), [robust[n]["peak"] for n in names], 0.4,
            label="max |Δm T0|, ±20 % one at a time")
     if not quick:
         ax.bar(np.arange(3) + 0.2, [robust[n]["level_exact"] for n in names], 0.4,
