@@ -48,6 +48,7 @@ from .simulate import (
     step_info,
     step_response,
 )
+from .tune import TuneResult, tune
 
 try:
     __version__ = _metadata.version("smithpred")
@@ -94,3 +95,4 @@ __all__ += ["analysis", *analysis.__all__]
 __all__ += ["digital", "DiscreteController", "SampledLoop", "discretise", "sampled_loop"]
 __all__ += ["FrequencyResponseData", "Identification", "Multisine", "frequency_response_from_data",
             "identify_frequency_response", "identify_time_response", "multisine"]
+__all__ += ["TuneResult", "tune"]

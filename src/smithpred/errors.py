@@ -21,6 +21,7 @@ __all__ = [
     "ModellingAssumptionWarning",
     "PoorFitWarning",
     "PerformanceWarning",
+    "InfeasibleTuningError",
 ]
 
 
@@ -118,3 +119,23 @@ class PoorFitWarning(UserWarning):
 
 class PerformanceWarning(UserWarning):
     """A slower code path is used (e.g. the numpy simulator when numba cannot be imported)."""
+
+
+class InfeasibleTuningError(SmithPredError, ValueError):
+    """No candidate of a tuning run met every constraint (:func:`smithpred.tune`).
+
+    Attributes
+    ----------
+    constraint : str
+        The binding constraint (the worst-violated one at the candidate closest to feasibility).
+    value, bound : float
+        Its value there and its bound.
+    """
+
+    def __init__(self, constraint: str, value: float, bound: float, detail: str) -> None:
+        self.constraint = constraint
+        self.value = value
+        self.bound = bound
+        super().__init__(f"no feasible design found: constraint {constraint!r} is binding "
+                         f"(best value {value:.6g} against bound {bound:.6g}; {detail}); relax it "
+                         "or widen the bounds")

@@ -8,6 +8,7 @@ on any ``concurrent.futures.Executor``.
 """
 
 from .families import PlantFamily, arm_response, corners, monte_carlo, one_at_a_time
+from .level import StabilityLevel, stability_level
 from .loops import (
     complementary_sensitivity,
     disturbance_magnitude,
@@ -29,6 +30,7 @@ from .uncertainty import (
     robust_stability,
 )
 from .vmmap import VectorMarginMap, vector_margin_map
+from .weight import uncertainty_envelope, uncertainty_weight
 
 __all__ = [
     "GainCrossover",
@@ -62,4 +64,8 @@ __all__ = [
     "FamilyResponse",
     "FamilyStepInfo",
     "family_step_responses",
+    "StabilityLevel",
+    "stability_level",
+    "uncertainty_envelope",
+    "uncertainty_weight",
 ]

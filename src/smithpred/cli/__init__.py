@@ -19,7 +19,7 @@ from ..errors import SmithPredError
 
 #: Modules (relative to this package) that register sub-commands, in help order.
 COMMAND_MODULES = ("plant", "init_cmd", "design_cmd", "simulate_cmd", "analyze_cmd", "reproduce",
-                   "export_cmd", "identify_cmd")
+                   "export_cmd", "identify_cmd", "tune_cmd")
 
 
 def build_parser() -> argparse.ArgumentParser:

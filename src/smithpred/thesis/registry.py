@@ -43,6 +43,7 @@ ENTRY_MODULES: tuple[str, ...] = (
     "fig_digital",
     "fig_identify",
     "fig_family_time",
+    "beyond_tune",
 )
 
 
