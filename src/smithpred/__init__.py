@@ -3,11 +3,21 @@
 The method of Taşdelen (Bilkent, 2013), with exact time delays: see README.md.
 """
 
-from importlib.metadata import PackageNotFoundError, version
+import importlib.metadata as _metadata
 
-from . import analysis, design, errors, limits
+from . import analysis, design, digital, errors, limits
 from .analysis import *  # noqa: F403
 from .design import SmithPredictor, position_loop, reference_filter, velocity_loop
+from .digital import DiscreteController, SampledLoop, discretise, sampled_loop
+from .identify import (
+    FrequencyResponseData,
+    Identification,
+    Multisine,
+    frequency_response_from_data,
+    identify_frequency_response,
+    identify_time_response,
+    multisine,
+)
 from .limits import Limits
 from .lti import (
     DelayLTI,
@@ -38,10 +48,11 @@ from .simulate import (
     step_info,
     step_response,
 )
+from .tune import TuneResult, tune
 
 try:
-    __version__ = version("smithpred")
-except PackageNotFoundError:  # pragma: no cover - running from a source tree
+    __version__ = _metadata.version("smithpred")
+except _metadata.PackageNotFoundError:  # pragma: no cover - running from a source tree
     __version__ = "0.0.0"
 
 __all__ = [
@@ -81,3 +92,7 @@ __all__ = [
     "vstack",
 ]
 __all__ += ["analysis", *analysis.__all__]
+__all__ += ["digital", "DiscreteController", "SampledLoop", "discretise", "sampled_loop"]
+__all__ += ["FrequencyResponseData", "Identification", "Multisine", "frequency_response_from_data",
+            "identify_frequency_response", "identify_time_response", "multisine"]
+__all__ += ["TuneResult", "tune"]

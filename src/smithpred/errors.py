@@ -19,6 +19,9 @@ __all__ = [
     "InvalidSystemError",
     "WorkLimitError",
     "ModellingAssumptionWarning",
+    "PoorFitWarning",
+    "PerformanceWarning",
+    "InfeasibleTuningError",
 ]
 
 
@@ -108,3 +111,31 @@ class WorkLimitError(SmithPredError, ValueError):
 
 class ModellingAssumptionWarning(UserWarning):
     """Parameters break a modelling assumption of the thesis but are still usable."""
+
+
+class PoorFitWarning(UserWarning):
+    """An identification returned a model flagged as poor (see ``Identification.notes``)."""
+
+
+class PerformanceWarning(UserWarning):
+    """A slower code path is used (e.g. the numpy simulator when numba cannot be imported)."""
+
+
+class InfeasibleTuningError(SmithPredError, ValueError):
+    """No candidate of a tuning run met every constraint (:func:`smithpred.tune`).
+
+    Attributes
+    ----------
+    constraint : str
+        The binding constraint (the worst-violated one at the candidate closest to feasibility).
+    value, bound : float
+        Its value there and its bound.
+    """
+
+    def __init__(self, constraint: str, value: float, bound: float, detail: str) -> None:
+        self.constraint = constraint
+        self.value = value
+        self.bound = bound
+        super().__init__(f"no feasible design found: constraint {constraint!r} is binding "
+                         f"(best value {value:.6g} against bound {bound:.6g}; {detail}); relax it "
+                         "or widen the bounds")

@@ -156,15 +156,16 @@ def test_sweeps_past_the_limits_are_refused_before_they_start(client, example_do
     r = client.post("/api/analyze", json={"arm": doc})
     assert r.status_code == 422
     (issue,) = r.json()["issues"]
-    assert issue["text"] == ("analysis.vm_map = '10000 x 10000': would need about 1e+08 grid "
-                             "points, above the limit of 1e+07 grid points (smithpred.Limits); "
-                             "use fewer K or Td points")
+    assert issue["text"] == ("analysis.vm_map: would need about 1e+08 map points, above the "
+                             "limit of 1e+07 map points (smithpred.Limits); use fewer K or Td "
+                             "values; or raise Limits.max_grid_points")
     doc = copy.deepcopy(example_document)
     del doc["analysis"]["vm_map"]
     doc["plant"]["modes"] *= 5  # 24 uncertain parameters: 2^24 corners
     r = client.post("/api/analyze/stream", json={"arm": doc})
     (issue,) = json.loads(r.text.splitlines()[-1])["issues"]
-    assert issue["path"] == "plant.uncertainty" and "corner plants" in issue["text"]
+    assert issue["path"] == "analysis.robustness.families (corners)"
+    assert "would need about 1.68e+07 plants, above the limit of 1e+06 plants" in issue["text"]
 
 
 def test_request_size_is_limited(client):

@@ -8,6 +8,7 @@ on any ``concurrent.futures.Executor``.
 """
 
 from .families import PlantFamily, arm_response, corners, monte_carlo, one_at_a_time
+from .level import StabilityLevel, stability_level
 from .loops import (
     complementary_sensitivity,
     disturbance_magnitude,
@@ -16,8 +17,12 @@ from .loops import (
 )
 from .margins import GainCrossover, Margins, PhaseCrossover, margins
 from .nyquist import NyquistData, nyquist_data
+from .plots import bode_plot, nyquist_plot
 from .roots import rightmost_roots
 from .stability import StabilityReport, is_stable, stability_report
+
+# time-domain plant families (issue 14)
+from .time_family import FamilyResponse, FamilyStepInfo, family_step_responses  # noqa: E402
 from .uncertainty import (
     MultiplicativeUncertainty,
     RobustStability,
@@ -25,6 +30,7 @@ from .uncertainty import (
     robust_stability,
 )
 from .vmmap import VectorMarginMap, vector_margin_map
+from .weight import uncertainty_envelope, uncertainty_weight
 
 __all__ = [
     "GainCrossover",
@@ -37,6 +43,7 @@ __all__ = [
     "StabilityReport",
     "VectorMarginMap",
     "arm_response",
+    "bode_plot",
     "complementary_sensitivity",
     "corners",
     "disturbance_magnitude",
@@ -47,9 +54,18 @@ __all__ = [
     "monte_carlo",
     "multiplicative_uncertainty",
     "nyquist_data",
+    "nyquist_plot",
     "one_at_a_time",
     "rightmost_roots",
     "robust_stability",
     "stability_report",
     "vector_margin_map",
+    # time-domain plant families (issue 14)
+    "FamilyResponse",
+    "FamilyStepInfo",
+    "family_step_responses",
+    "StabilityLevel",
+    "stability_level",
+    "uncertainty_envelope",
+    "uncertainty_weight",
 ]

@@ -1,4 +1,5 @@
-"""Parameter families of the flexible arm for robustness studies (thesis 3.3, MATH.md §8).
+"""Parameter families of the flexible arm for robustness studies (thesis 3.3,
+``docs/math/robust-stability.md``).
 
 A :class:`PlantFamily` holds a nominal :class:`~smithpred.FlexibleArm` and a table of parameter
 values (one row per member, one column per parameter name of
@@ -24,7 +25,9 @@ from typing import Any
 
 import numpy as np
 
+from .._checks import complex_array, count, integer, real_array, real_number
 from ..errors import InvalidParameterError, InvalidSystemError, ModellingAssumptionWarning
+from ..limits import Limits, check_memory
 from ..plant import FlexibleArm
 
 __all__ = ["PlantFamily", "arm_response", "corners", "monte_carlo", "one_at_a_time"]
@@ -49,6 +52,11 @@ class PlantFamily:
     names: tuple[str, ...]
     values: np.ndarray
     labels: tuple[str, ...]
+
+    def __repr__(self) -> str:
+        from .._summary import compact_repr
+
+        return compact_repr(self)
 
     def __len__(self) -> int:
         return self.values.shape[0]
@@ -89,10 +97,7 @@ def _rels(rel: Any, names: tuple[str, ...]) -> np.ndarray:
 
 
 def _number(name: str, value: Any, zero: float | None) -> float:
-    try:
-        r = float(value)
-    except (TypeError, ValueError) as exc:
-        raise InvalidParameterError(name, value, "must be a number in [0, 1)") from exc
+    r = real_number(name, value)
     if not ((r > 0 if zero is None else r >= 0) and r < 1):
         lo = "(0" if zero is None else "[0"
         raise InvalidParameterError(name, value, f"the relative variation must be in {lo}, 1)")
@@ -147,12 +152,18 @@ def one_at_a_time(nominal: Any, rel: float | Mapping[str, float] = 0.2) -> Plant
     return _family(arm, names, rows, labels)
 
 
-def corners(nominal: Any, rel: float | Mapping[str, float] = 0.2) -> PlantFamily:
+def corners(nominal: Any, rel: float | Mapping[str, float] = 0.2, *,
+            limits: Limits | None = None) -> PlantFamily:
     """All corners of the box ``nominal·(1 ± rel)`` over the varied parameters (``2^8`` for the
-    thesis arm with one ``rel``); labels give the signs of the varied parameters in order."""
+    thesis arm with one ``rel``); labels give the signs of the varied parameters in order.
+
+    ``limits.max_family_size`` bounds the ``2^p`` corners (checked before anything is built)."""
     arm, names, base = _nominal(nominal)
     r = _rels(rel, names)
     varied = np.flatnonzero(r > 0)
+    count("corners", 2.0 ** varied.size, "max_family_size", "plants", limits,
+          f"vary fewer of the {varied.size} parameters (rel = 0 holds one fixed) or use "
+          "monte_carlo")
     signs = np.zeros((2 ** varied.size, len(names)))
     signs[:, varied] = np.array(list(itertools.product((-1.0, 1.0), repeat=varied.size)))
     labels = ["".join("+" if s > 0 else "-" for s in row[varied]) for row in signs]
@@ -160,13 +171,14 @@ def corners(nominal: Any, rel: float | Mapping[str, float] = 0.2) -> PlantFamily
 
 
 def monte_carlo(nominal: Any, rel: float | Mapping[str, float] = 0.2, n: int = 1000,
-                seed: int = 0) -> PlantFamily:
-    """``n`` samples uniform in the box ``nominal·(1 ± rel)`` (numpy ``default_rng(seed)``)."""
+                seed: int = 0, *, limits: Limits | None = None) -> PlantFamily:
+    """``n`` samples uniform in the box ``nominal·(1 ± rel)`` (numpy ``default_rng(seed)``);
+    ``limits.max_family_size`` bounds ``n``."""
     arm, names, base = _nominal(nominal)
     r = _rels(rel, names)
-    if not isinstance(n, (int, np.integer)) or isinstance(n, bool) or n < 1:
-        raise InvalidParameterError("n", n, "must be an integer >= 1")
-    rng = np.random.default_rng(seed)
+    n = integer("n", n, minimum=1)
+    count("n", n, "max_family_size", "plants", limits, "draw fewer samples")
+    rng = np.random.default_rng(integer("seed", seed, minimum=0))
     values = base * (1.0 + r * rng.uniform(-1.0, 1.0, size=(int(n), len(names))))
     return _family(arm, names, values, [f"sample {i}" for i in range(int(n))])
 
@@ -178,12 +190,23 @@ def arm_response(names: tuple[str, ...], values: np.ndarray, s: np.ndarray,
     ``R0 = ω0²/(s² + 2ζ0ω0 s + ω0²) · Π_k (s²/ω̃k² + 2ζ̃k s/ω̃k + 1)/(s²/ωk² + 2ζk s/ωk + 1)``.
     With ``pairwise``, row ``i`` is evaluated at ``s[i]`` only: shape ``(m,)``.
     """
+    if isinstance(names, str) or not isinstance(names, tuple | list) or not all(
+            isinstance(n, str) for n in names):
+        raise InvalidParameterError("names", names, "must be a tuple of parameter names")
+    needed = {"K", "Td", "omega0", "zeta0"}
+    if not needed <= set(names):
+        raise InvalidParameterError("names", names, f"must include {sorted(needed)}")
+    values = real_array("values", values, shape=(None, len(names)))
+    s = complex_array("s", s, ndim=1)
+    if pairwise and s.size != values.shape[0]:
+        raise InvalidParameterError("s", s, f"pairwise: needs one point per row of values "
+                                    f"({values.shape[0]})")
+    check_memory("s", f"{s.size} points", 64.0 * s.size * (1 if pairwise else values.shape[0]))
     if pairwise:
         col = {name: values[:, j] for j, name in enumerate(names)}
-        s = np.asarray(s, dtype=complex)
     else:
         col = {name: values[:, j][:, None] for j, name in enumerate(names)}
-        s = np.asarray(s, dtype=complex)[None, :]
+        s = s[None, :]
     s2 = s * s
     w0, z0 = col["omega0"], col["zeta0"]
     num = (col["K"] * w0 * w0) * np.exp(-col["Td"] * s)

@@ -29,7 +29,9 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import InvalidParameterError, InvalidSystemError
+from .._checks import count, grid
+from ..errors import InvalidSystemError
+from ..limits import Limits
 from ..lti import DelayLTI, as_delay_lti, series, tf
 from ..plant import FlexibleArm
 from .encirclement import crossing_table, loop_path, unstable_counts
@@ -60,20 +62,37 @@ class VectorMarginMap:
     vm: np.ndarray
     stable: np.ndarray
 
+    def __repr__(self) -> str:
+        from .._summary import compact_repr
+
+        return compact_repr(self)
+
     @property
     def vm_where_stable(self) -> np.ndarray:
         """``vm`` with NaN where the loop is unstable."""
         return np.where(self.stable, self.vm, np.nan)
 
+    def plot(self, ax: Any = None, nominal: Any = None):
+        """Draw the map (Fig. 3.7): VM where stable, the exact stability boundary; returns the
+        matplotlib Figure (see :func:`.plots.vector_margin_map_plot`).
+
+        Examples
+        --------
+        >>> import matplotlib
+        >>> matplotlib.use("Agg")
+        >>> import numpy as np, smithpred as sp
+        >>> cv = sp.SmithPredictor(sp.design.constant_rejection(1.0, 0.2), 20.0)
+        >>> m = sp.vector_margin_map(cv, sp.tf([1], [1, 0]), K=[10, 20, 60, 120], Td=[0, 0.2, 0.4])
+        >>> m.plot(nominal=(20.0, 0.2)).axes[0].get_xlabel()
+        'true delay Td [s]'
+        """
+        from .plots import vector_margin_map_plot
+
+        return vector_margin_map_plot(self, ax=ax, nominal=nominal)
+
 
 def _axis(name: str, values: Any, minimum: float, strict: bool) -> np.ndarray:
-    arr = np.atleast_1d(np.asarray(values, dtype=float)).reshape(-1)
-    bad = (arr <= minimum) if strict else (arr < minimum)
-    if arr.size == 0 or not np.all(np.isfinite(arr)) or np.any(bad):
-        word = ">" if strict else ">="
-        raise InvalidParameterError(name, values, f"must be a non-empty array of finite values "
-                                    f"{word} {minimum:g}")
-    return arr
+    return grid(name, values, minimum=minimum, strict=strict, what="values")
 
 
 def _base_plant(plant: Any) -> DelayLTI:
@@ -86,7 +105,8 @@ def _base_plant(plant: Any) -> DelayLTI:
 
 
 def vector_margin_map(controller: Any, plant: Any, K: Any, Td: Any, executor: Any = None,
-                      chunks: int | None = None) -> VectorMarginMap:
+                      chunks: int | None = None, *,
+                      limits: Limits | None = None) -> VectorMarginMap:
     """Vector margin and exact stability for true plant gains ``K`` and delays ``Td``.
 
     Parameters
@@ -104,6 +124,8 @@ def vector_margin_map(controller: Any, plant: Any, K: Any, Td: Any, executor: An
         Runs the ``Td`` chunks (e.g. ``ProcessPoolExecutor``, ``Client.get_executor()``).
     chunks : int, optional
         Number of chunks (default: see :func:`.sweep.chunk_slices`).
+    limits : smithpred.Limits, optional
+        ``max_grid_points`` bounds ``len(K)·len(Td)`` (and each axis).
 
     Returns
     -------
@@ -120,6 +142,8 @@ def vector_margin_map(controller: Any, plant: Any, K: Any, Td: Any, executor: An
     """
     k = _axis("K", K, 0.0, strict=True)
     td = _axis("Td", Td, 0.0, strict=False)
+    count("K x Td", k.size * td.size, "max_grid_points", "map points", limits,
+          "use fewer K or Td values")
     base = series(feedback_path(controller), _base_plant(plant))
     path = loop_path(base, k_max=float(k.max()), extra_delay=float(td.max()))
     values = base.evaluate(path.s)

@@ -12,6 +12,10 @@ Writes ``analysis.json``, ``margins.csv``, ``vm_map.csv``, ``robustness_<family>
 figures ``nyquist.png``, ``disturbance.png``, ``vm_map.png``, ``robustness.png`` to DIR; a text
 progress bar goes to stderr during the sweeps. Every number comes from
 :mod:`smithpred.analysis`.
+
+An unstable closed loop (exact verdict) is said first and loudly ("closed loop UNSTABLE (exact
+verdict): rightmost roots ..."), its margins are marked meaningless, and the command exits with
+code 3 after writing its outputs.
 """
 
 from __future__ import annotations
@@ -24,7 +28,15 @@ from typing import Any
 
 from ..config.analysis_report import analyse, analysis_report
 from .analysis_output import Progress, write_figures, write_tables
-from .armfile import add_file_argument, check_out, load_setup, prepare_out, print_json
+from .armfile import (
+    EXIT_UNSTABLE,
+    add_file_argument,
+    check_out,
+    finite_json,
+    load_setup,
+    print_json,
+    staged_out,
+)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -33,7 +45,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="analyse an arm file: margins, vector-margin map, robustness verdicts, figures",
         description="Margins of the true loop, the vector-margin map over (K, Td) and robust "
         "stability over the parameter families of the arm file; tables, JSON and figures go to "
-        "DIR.",
+        "DIR. Exit codes: 0 success, 2 invalid input, 3 a closed loop is unstable (exact "
+        "verdict; the outputs are still written, its margins marked meaningless).",
     )
     add_file_argument(p)
     p.add_argument("--out", type=Path, required=True, metavar="DIR",
@@ -42,7 +55,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def _print(summary: dict[str, Any]) -> None:
+def _number(value: Any, fmt: str = "{:.4g}") -> str:
+    return "none" if value is None else fmt.format(value)
+
+
+def _print(summary: dict[str, Any], unstable: dict[str, str]) -> None:
+    for label, message in unstable.items():
+        print(f"{label} plant: {message}")
     rows = [
         ("stable (exact)", "stable", "{}"),
         ("gain margin, lower", "gain_margin_lower", "{:.4g}"),
@@ -59,28 +78,57 @@ def _print(summary: dict[str, Any]) -> None:
     for title, key, fmt in rows:
         cells = []
         for label in labels:
-            value = summary["margins"][label][key]
-            cells.append("none" if value is None else fmt.format(value))
+            text = _number(summary["margins"][label][key], fmt)
+            if label in unstable and key != "stable":
+                text += " !"
+            cells.append(text)
         print(f"  {title:<22}" + "".join(f"{c:>14}" for c in cells))
+    if unstable:
+        print(f"  ! meaningless: the loop with the {' and '.join(unstable)} plant is UNSTABLE "
+              "(margins measure the distance to instability of a stable loop)")
     for label in labels:
         crossings = summary["margins"][label]["crossovers"]
         if len(crossings) > 1:  # e.g. around the poles of Cv at ±jω of rejected sinusoids
-            text = "; ".join(f"{c['frequency']:.4g} rad/s (PM {c['phase_margin_deg']:.4g} deg, "
-                             f"DM {c['delay_margin_s']:.4g} s)" for c in crossings)
+            text = "; ".join(f"{_number(c['frequency'])} rad/s (PM "
+                             f"{_number(c['phase_margin_deg'])} deg, DM "
+                             f"{_number(c['delay_margin_s'])} s)" for c in crossings)
             print(f"  gain crossovers, {label} plant: {text}")
     vm = summary.get("vm_map")
     if vm:
         print(f"vector-margin map over K in [{vm['K'][0]:g}, {vm['K'][-1]:g}], Td in "
               f"[{vm['Td'][0]:g}, {vm['Td'][-1]:g}] s: {vm['stable_points']}/{vm['points']} "
               "points stable")
+    nominal_unstable = "model" in unstable or ("true" in unstable and len(labels) == 1)
     for family, rob in summary["robustness"].items():
-        verdict = "all stable" if rob["all_stable"] else "NOT all stable"
-        print(f"robustness, {family}: {rob['members']} plants, {rob['stable']} stable (exact), "
-              f"{rob['small_gain']} meet |Δm| < 1/|T0| (3.6), worst max|Δm T0| = "
-              f"{rob['worst_peak']:.3g} ({rob['worst_member']}): {verdict}")
+        verdict = (f"all {rob['members']} stable" if rob["all_stable"]
+                   else f"{rob['members'] - rob['stable']} UNSTABLE")
+        print(f"robustness, {family} (around the model [plant]): {rob['members']} plants, "
+              f"{rob['stable']} stable (exact), {rob['small_gain']} meet |Δm| < 1/|T0| (3.6), "
+              f"worst max|Δm T0| = {_number(rob['worst_peak'], '{:.3g}')} "
+              f"({rob['worst_member']}): {verdict}"
+              + ("; the nominal loop itself is UNSTABLE, so (3.6) proves nothing"
+                 if nominal_unstable else ""))
         if rob["unstable_members"]:
             print(f"  unstable: {', '.join(rob['unstable_members'][:8])}"
                   + (" ..." if len(rob["unstable_members"]) > 8 else ""))
+
+
+def _print_time_family(summary: dict[str, Any]) -> None:
+    tf = summary.get("time_family")
+    if not tf:
+        return
+    for name, resp in tf["responses"].items():
+        p = resp["percentiles"]
+        q = ", ".join(f"{v:g}" for v in tf["percentiles"])
+        print(f"time family ({tf['family']}, {tf['members']} plants), step of {name}, "
+              f"percentiles {q}:")
+        for key, label in (("settling_time", "settling time [s]"),
+                           ("overshoot_pct", "overshoot [%]"), ("peak", "peak |y|"),
+                           ("peak_torque", "peak torque |u|")):
+            if all(v is None for v in p[key]):
+                continue
+            print(f"  {label:<20}" + "".join("        none" if v is None else f"{v:12.4g}"
+                                             for v in p[key]))
 
 
 def run(args: argparse.Namespace) -> int:
@@ -90,14 +138,19 @@ def run(args: argparse.Namespace) -> int:
         return 2
     setup = load_setup(args)
     result = analyse(setup, Progress(sys.stderr).callback)
+    unstable = result["unstable"]
     summary = analysis_report(result)
-    out = prepare_out(args.out)
-    write_tables(out, result, setup)
-    write_figures(out, result, setup)
-    (out / "analysis.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
+    with staged_out(args.out) as tmp:
+        write_tables(tmp, result, setup)
+        write_figures(tmp, result, setup)
+        (tmp / "analysis.json").write_text(
+            json.dumps(finite_json(summary), indent=2, allow_nan=False) + "\n", encoding="utf-8")
     if args.json:
         print_json(summary)
     else:
-        _print(summary)
-        print(f"wrote analysis.json, tables and figures to {out}")
-    return 0
+        _print(summary, unstable)
+        _print_time_family(summary)
+        print(f"wrote analysis.json, tables and figures to {args.out}")
+    for label, message in unstable.items():
+        print(f"smithpred analyze: {label} plant: {message}", file=sys.stderr)
+    return EXIT_UNSTABLE if unstable else 0

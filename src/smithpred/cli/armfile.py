@@ -1,28 +1,38 @@
 """Shared plumbing of the arm-file commands (``design``, ``simulate``, ``analyze``): loading and
 building the arm, formatting polynomials and roots, and writing results.
 
-Nothing is written until a command has computed everything, so an invalid file or a refused
-design leaves the output directory untouched.
+The output destination is checked before anything is computed, and every output is written
+into a temporary folder that is moved into place only once everything has been computed and
+written (:func:`staged_out`), so an invalid file, a refused design or a failure half-way leaves
+no partial outputs.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
+import shutil
 import sys
-from collections.abc import Iterable
+import tempfile
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
+from ..config.analysis_report import unstable_message
 from ..config.build import ArmSetup, build
-from ..config.jsonout import complex_json, number_json, tf_json, tf_polys
+from ..config.jsonout import all_finite, complex_json, finite_json, number_json, tf_json, tf_polys
 from ..config.parse import load_config
+from ..config.textout import poly_str, roots_str
+
+#: Resolution of the PNG figures the commands write.
+FIGURE_DPI = 200
 
 __all__ = [
-    "add_file_argument", "check_out", "complex_json", "load_setup", "number_json", "poly_str",
-    "prepare_out", "print_json", "roots_str", "tf_json", "tf_polys",
+    "EXIT_UNSTABLE", "FIGURE_DPI", "add_file_argument", "all_finite", "check_out", "complex_json",
+    "finite_json", "load_setup", "number_json", "poly_str", "prepare_out", "print_json",
+    "roots_str", "staged_out", "tf_json", "tf_polys", "unstable_message",
 ]
 
 
@@ -38,64 +48,8 @@ def load_setup(args: argparse.Namespace) -> ArmSetup:
     return setup
 
 
-def poly_str(coefficients: Iterable[float], var: str = "s") -> str:
-    """A descending polynomial as text.
-
-    Examples
-    --------
-    >>> poly_str([1.0, -1.117, 0.0, -0.6])
-    's^3 - 1.117 s^2 - 0.6'
-    >>> poly_str([-2.0, 1.0])
-    '-2 s + 1'
-    """
-    c = np.trim_zeros(np.asarray(list(coefficients), dtype=float), "f")
-    if c.size == 0:
-        return "0"
-    terms = []
-    n = c.size - 1
-    for k, value in enumerate(c):
-        if value == 0:
-            continue
-        power = n - k
-        mag = abs(value)
-        body = f"{mag:.6g}" if power == 0 or mag != 1 else ""
-        if power >= 1:
-            body += (" " if body else "") + (var if power == 1 else f"{var}^{power}")
-        sign = "-" if value < 0 else "+"
-        terms.append((sign, body))
-    first_sign, first = terms[0]
-    text = ("-" if first_sign == "-" else "") + first
-    return text + "".join(f" {sign} {body}" for sign, body in terms[1:])
-
-
-def roots_str(roots: Iterable[complex]) -> str:
-    """Roots as text, a conjugate pair once with ±, repeated roots counted.
-
-    Examples
-    --------
-    >>> roots_str([-1, -1, -1 + 2j, -1 - 2j, -0.5])
-    '-1 ± 2j, -1 (x2), -0.5'
-    """
-    out: list[str] = []
-    seen: list[complex] = []
-    items = sorted((complex(r) for r in roots), key=lambda z: (z.real, -z.imag))
-    for z in items:
-        if z.imag < 0 and any(abs(z.conjugate() - w) < 1e-9 * max(1, abs(z)) for w in seen):
-            continue
-        seen.append(z)
-        if abs(z.imag) <= 1e-12 * max(1.0, abs(z)):
-            out.append(f"{z.real:.6g}")
-        else:
-            out.append(f"{z.real:.6g} ± {abs(z.imag):.6g}j")
-    counted: list[str] = []
-    for text in dict.fromkeys(out):
-        k = out.count(text)
-        counted.append(text if k == 1 else f"{text} (x{k})")
-    return ", ".join(counted) if counted else "none"
-
-
 def print_json(data: Any) -> None:
-    print(json.dumps(data, indent=2, sort_keys=False))
+    print(json.dumps(finite_json(data), indent=2, sort_keys=False, allow_nan=False))
 
 
 def prepare_out(path: Path) -> Path:
@@ -104,8 +58,62 @@ def prepare_out(path: Path) -> Path:
     return path
 
 
+#: Exit code of ``simulate``/``analyze`` when the closed loop is unstable (exact verdict).
+EXIT_UNSTABLE = 3
+
+_NAME_MAX = 255
+
+
 def check_out(path: Path, command: str) -> str | None:
-    """An error message if ``path`` cannot be an output directory, else None (nothing made)."""
+    """An error message if ``path`` cannot be an output directory, else None (nothing made).
+
+    Checked before anything is computed: every component a legal file name (no control
+    characters, at most 255 bytes), the nearest existing ancestor a writable directory, and
+    ``path`` itself a directory if it exists.
+    """
+    head = f"smithpred {command}: error: --out {str(path)!r}"
+    for part in path.parts:
+        if any(ord(ch) < 32 or ord(ch) == 127 for ch in part):
+            return f"{head}: a folder name contains a control character (a newline?)"
+        if len(os.fsencode(part)) > _NAME_MAX:
+            return f"{head}: a folder name is longer than {_NAME_MAX} bytes"
     if path.exists() and not path.is_dir():
-        return f"smithpred {command}: error: --out {path} exists and is not a directory"
+        return f"{head} exists and is not a directory"
+    ancestor = path
+    while not ancestor.exists():
+        if ancestor.parent == ancestor:
+            break
+        ancestor = ancestor.parent
+    ancestor = ancestor if ancestor.exists() else Path.cwd()
+    if not ancestor.is_dir():
+        return f"{head}: {ancestor} is not a directory"
+    try:  # the one sure test: make (and remove) a folder where the outputs will be staged
+        Path(tempfile.mkdtemp(prefix=".smithpred-", dir=ancestor)).rmdir()
+    except OSError as exc:
+        return f"{head}: cannot write in {ancestor} ({exc.strerror})"
     return None
+
+
+@contextmanager
+def staged_out(path: Path) -> Iterator[Path]:
+    """A temporary folder to write every output into; moved into place at the end.
+
+    The folder sits beside ``path`` (same file system). When the block raises, it is removed
+    and nothing appears at ``path``; when it completes, ``path`` is created (with its parents)
+    and every file is moved in (existing files of the same names are replaced).
+    """
+    ancestor = path.parent
+    while not ancestor.exists() and ancestor.parent != ancestor:
+        ancestor = ancestor.parent
+    tmp = Path(tempfile.mkdtemp(prefix=".smithpred-", dir=ancestor))
+    try:
+        yield tmp
+        if path.exists():
+            for item in tmp.iterdir():
+                os.replace(item, path / item.name)
+        else:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            shutil.rmtree(tmp, ignore_errors=True)

@@ -26,6 +26,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
+def _fmt(value: float | None, spec: str) -> str:
+    return "none (not finite)" if value is None else format(value, spec)
+
+
 def _print(rep: dict[str, Any]) -> None:
     d = rep["design"]
     c = rep["controller"]
@@ -49,8 +53,9 @@ def _print(rep: dict[str, Any]) -> None:
     poles = [complex(p["re"], p["im"]) for p in d["closed_loop_poles"]]
     print(f"closed-loop poles: {roots_str(poles)}")
     print(f"real zeros of T0:  {roots_str(d['T0_real_zeros'])}")
-    print(f"interpolation conditions met to {d['interpolation_residual_max_relative']:.2e} "
-          f"(relative); condition number {d['condition_number']:.3g}")
+    print(f"interpolation conditions met to "
+          f"{_fmt(d['interpolation_residual_max_relative'], '.2e')} (relative); condition number "
+          f"{_fmt(d['condition_number'], '.3g')}")
     print()
     print("Cv(s) = R̂ε^-1(s)/K̂ · C0(s) / (1 + C0(s) (1 - e^(-T̂d s))/s)          (2.3)")
     print(f"  K̂ = {c['K_hat']:g}, T̂d = {c['Td_hat']:g} s")
@@ -74,12 +79,32 @@ def _print(rep: dict[str, Any]) -> None:
     print(f"  Cv1(s) ≈ ({poly_str(p['Cv1']['num'])}) / ({poly_str(p['Cv1']['den'])})")
     print(f"  poles of Cv1: {roots_str([complex(z['re'], z['im']) for z in p['Cv1_poles']])}")
     print(f"  type {p['system_type']} kept; static-gain compensation K1p = "
-          f"{p['static_gain_compensation']:.6g}" + (" (applied)" if p["compensated"] else ""))
+          f"{_fmt(p['static_gain_compensation'], '.6g')}"
+          + (" (applied)" if p["compensated"] else ""))
     for sp in p["sinusoid_poles"]:
         z = complex(sp["pole"]["re"], sp["pole"]["im"])
         print(f"  pole at j{sp['omega']:g} moved to {z.real:.4g} + {z.imag:.6g}j "
               f"(by {sp['shift']:.3g} rad/s)")
+    right = [f"j{sp['omega']:g}" for sp in p["sinusoid_poles"]
+             if sp["half_plane"] == "right half-plane"]
+    if right:
+        print(f"  warning: the internal-model pole(s) at {', '.join(right)} moved into the right "
+              "half-plane: this rational Cv1 is unstable on its own")
     print(f"  Cv = R̂ε^-1 · Cv1: a rational state space with {p['Cv_states']} states")
+    if rep["pade_consistent"] is not None:
+        _print_consistent(rep["pade_consistent"])
+
+
+def _print_consistent(pc: dict[str, Any]) -> None:
+    p = pc["pade"]
+    print()
+    print("Padé-consistent design: C0 re-solved with e^(-T̂d s) replaced by its "
+          f"Padé({pc['order']}) approximant (sp.design.pade_consistent_design)")
+    print(f"  C0(s) = ({poly_str(pc['C0']['num'])}) / ({poly_str(pc['C0']['den'])})")
+    print(f"  poles of Cv1: {roots_str([complex(z['re'], z['im']) for z in p['Cv1_poles']])}")
+    worst = max(abs(sp["pole"]["re"]) / sp["omega"] for sp in p["sinusoid_poles"])
+    print(f"  internal-model poles on the axis (largest |Re|/ω = {worst:.2g}); same closed-loop "
+          f"poles; Padé conditions met to {pc['interpolation_residual_max_relative']:.2e}")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -90,5 +115,3 @@ def run(args: argparse.Namespace) -> int:
     else:
         _print(rep)
     return 0
-
-

@@ -8,8 +8,12 @@
 * Robust stability (3.5)-(3.6) over the parameter families of [analysis.robustness] built from
   [plant.uncertainty] around the model P0: the exact stability verdict of every member and the
   multiplicative test |Δm| < 1/|T0|.
+* [analysis.time_family]: exact step responses over a plant family and the percentiles of
+  their step characteristics.
 
-Every number comes from :mod:`smithpred.analysis`.
+An unstable closed loop (exact verdict) is reported under ``unstable`` ("closed loop UNSTABLE
+(exact verdict): rightmost roots ...") and its margins are marked not meaningful. Every number
+comes from :mod:`smithpred.analysis`; a library error is a ConfigError naming its arm-file key.
 """
 
 from __future__ import annotations
@@ -20,14 +24,16 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import SmithPredError, WorkLimitError
-from ..limits import DEFAULT_LIMITS, Limits, check_work
+from ..errors import SmithPredError
+from ..limits import Limits
 from .build import ArmSetup
 from .jsonout import number_json
-from .reader import ConfigError, Issue
+from .keys import arm_keys
+from .textout import roots_str
 
-__all__ = ["ProgressExecutor", "analyse", "analysis_report", "margins_json",
-           "robustness_json", "vm_map_json"]
+__all__ = ["TIME_FAMILY_PERCENTILES", "ProgressExecutor", "analyse", "analysis_report",
+           "disturbance_grid", "margins_json", "nyquist_marker_frequencies", "robustness_json",
+           "time_family_json", "unstable_message", "vm_map_json"]
 
 #: ``progress(label)`` returns the ``callback(done, total)`` of one sweep.
 ProgressFactory = Callable[[str], Callable[[int, int], None]]
@@ -66,7 +72,7 @@ def margins_json(m: Any) -> dict[str, Any]:
     out: dict[str, Any] = {"stable": bool(m.stable)}
     out |= {k: number_json(getattr(m, k)) for k in keys}
     out["crossovers"] = [
-        {"frequency": c.frequency, "phase_margin_deg": c.phase_margin_deg,
+        {"frequency": number_json(c.frequency), "phase_margin_deg": number_json(c.phase_margin_deg),
          "delay_margin_s": number_json(c.delay_margin_s)} for c in m.crossovers
     ]
     return out
@@ -103,30 +109,10 @@ def robustness_json(family: Any, rob: Any) -> dict[str, Any]:
     }
 
 
-def _check_work(setup: ArmSetup, limits: Limits) -> None:
-    """Refuse a VM map or a corner family past the limits before anything is computed."""
-    cfg = setup.config
-    try:
-        if cfg.analysis.vm_map_K is not None:
-            nK, nTd = len(cfg.analysis.vm_map_K), len(cfg.analysis.vm_map_Td)
-            check_work("analysis.vm_map", f"{nK} x {nTd}", nK * nTd, limits.max_grid_points,
-                       "grid points", "use fewer K or Td points")
-        if "corners" in cfg.analysis.families:
-            varied = sum(1 for v in cfg.uncertainty.relative.values() if v > 0)
-            check_work("plant.uncertainty", f"{varied} uncertain parameters", 2.0**varied,
-                       limits.max_family_size, "corner plants",
-                       "give fewer parameters an uncertainty, or use monte_carlo")
-    except WorkLimitError as exc:  # the error's text already reads "key = value: ..."
-        head = f"{exc.name} = "
-        text = str(exc)
-        value, _, message = text[len(head):].partition(": ")
-        raise ConfigError(cfg.source, [Issue(exc.name, message, value)]) from None
-
-
 def analyse(setup: ArmSetup, progress: ProgressFactory | None = None, *,
             limits: Limits | None = None) -> dict[str, Any]:
-    """Margins, Nyquist data, |T_yd|, the VM map and the robustness verdicts of an arm file
-    (nothing written; arrays stay numpy arrays).
+    """Margins, Nyquist data, |T_yd|, the VM map, the robustness verdicts and the time family
+    of an arm file (nothing written; arrays stay numpy arrays).
 
     Parameters
     ----------
@@ -134,15 +120,18 @@ def analyse(setup: ArmSetup, progress: ProgressFactory | None = None, *,
         The built arm.
     progress : callable, optional
         ``progress(label)`` returns a ``callback(done, total)`` told of each finished chunk of
-        the VM map (label ``"VM map"``) and of each family's sweep (label: the family).
+        the VM map (label ``"VM map"``), of each family's sweep (label: the family) and of the
+        time family (label ``"time family, step of r"`` ...).
     limits : Limits, optional
-        Bounds on the VM map's grid points and on the number of corner plants (default
-        :data:`smithpred.limits.DEFAULT_LIMITS`).
+        Bounds on the VM map's points, the families' sizes and the work of the sweeps (default
+        :data:`smithpred.limits.DEFAULT_LIMITS`), checked by :mod:`smithpred.analysis` before
+        anything is computed.
 
     Raises
     ------
     ConfigError
-        If the VM map or the corner family is over the limits (named by its arm-file key).
+        If a computation is refused, e.g. a VM map or a corner family over the limits (named
+        by its arm-file key).
 
     Examples
     --------
@@ -151,34 +140,111 @@ def analyse(setup: ArmSetup, progress: ProgressFactory | None = None, *,
     >>> result = analyse(build(parse_config(text)))
     >>> round(result["margins"]["true"].phase_margin_deg, 6), result["robustness"]
     (41.759754, {})
+    >>> result["unstable"]
+    {}
     """
     from .. import analysis as an
 
-    _check_work(setup, DEFAULT_LIMITS if limits is None else limits)
     progress = progress or _silent
     cfg = setup.config
     omega = np.asarray(cfg.analysis.frequencies)
     loops = {"true": setup.true_plant}
     if cfg.true_plant != cfg.plant:
         loops["model"] = setup.model
-    result: dict[str, Any] = {"file": cfg.source, "margins": {}, "nyquist": {}}
+    markers = nyquist_marker_frequencies(omega)
+    result: dict[str, Any] = {"file": cfg.source, "margins": {}, "nyquist": {},
+                              "nyquist_markers": {}, "unstable": {}}
     for label, plant in loops.items():
-        G = an.loop_gain(plant, setup.controller)
-        result["margins"][label] = an.margins(G)
-        result["nyquist"][label] = an.nyquist_data(G, omega=omega)
-    result["disturbance"] = {
-        "omega": omega,
-        "magnitude": an.disturbance_magnitude(setup.true_plant, setup.controller, omega),
-    }
+        with arm_keys(cfg, "analysis.margins"):
+            G = an.loop_gain(plant, setup.controller)
+            result["margins"][label] = an.margins(G)
+            if not result["margins"][label].stable:
+                result["unstable"][label] = unstable_message(
+                    an.complementary_sensitivity(plant, setup.controller))
+        with arm_keys(cfg, "analysis.frequencies"):
+            result["nyquist"][label] = an.nyquist_data(G, omega=omega)
+            result["nyquist_markers"][label] = an.nyquist_data(G, omega=markers)
+    rejected = tuple(w for w, _ in setup.design.sinusoids)
+    with arm_keys(cfg, "analysis.frequencies"):
+        w_dist = disturbance_grid(omega, rejected)
+        result["disturbance"] = {
+            "omega": w_dist,
+            "magnitude": an.disturbance_magnitude(setup.true_plant, setup.controller, w_dist),
+            "rejected": rejected,
+        }
     if cfg.analysis.vm_map_K is not None:
-        result["vm_map"] = _vm_map(setup, progress)
-    result["robustness"] = {
-        family: _robustness(setup, family, omega, progress) for family in cfg.analysis.families
-    }
+        with arm_keys(cfg, "analysis.vm_map"):
+            result["vm_map"] = _vm_map(setup, progress, limits)
+    with arm_keys(cfg, "analysis.robustness"):
+        result["robustness"] = {
+            family: _robustness(setup, family, omega, progress, limits)
+            for family in cfg.analysis.families
+        }
+    if cfg.analysis.time_family is not None:
+        result["time_family"] = _time_family(setup, progress, limits)
     return result
 
 
-def _vm_map(setup: ArmSetup, progress: ProgressFactory) -> Any:
+def unstable_message(closed_loop: Any) -> str:
+    """``closed loop UNSTABLE (exact verdict): rightmost roots ...`` of a closed loop."""
+    from ..analysis import rightmost_roots
+
+    try:
+        roots = rightmost_roots(closed_loop, n=4)
+        where = f"rightmost roots {roots_str(roots)}" if roots.size else "roots not located"
+    except SmithPredError as exc:
+        where = f"roots not located ({exc})"
+    return f"closed loop UNSTABLE (exact verdict): {where}"
+
+
+def disturbance_grid(omega: np.ndarray, rejected: tuple[float, ...]) -> np.ndarray:
+    """The plot grid with every rejected frequency ω_i on it, and points at ω_i (1 ± 10^-k),
+    k = 1..6, so that the notch of |T_yd| is drawn to its true depth.
+
+    Examples
+    --------
+    >>> w = disturbance_grid(np.array([0.1, 10.0]), (1.5,))
+    >>> bool(1.5 in w), w.size
+    (True, 15)
+    """
+    near = [w * (1 + sign * 10.0**-k) for w in rejected for k in range(1, 7) for sign in (-1, 1)]
+    grid = np.unique(np.concatenate([omega, rejected, near]))
+    return grid[(grid >= omega.min()) & (grid <= omega.max())]
+
+
+def nyquist_marker_frequencies(omega: np.ndarray) -> np.ndarray:
+    """Frequencies marked on the Nyquist plot: 1, 2 and 5 times each decade in the range.
+
+    Examples
+    --------
+    >>> nyquist_marker_frequencies(np.array([0.3, 30.0])).tolist()
+    [0.5, 1.0, 2.0, 5.0, 10.0, 20.0]
+    """
+    lo, hi = float(np.min(omega)), float(np.max(omega))
+    decades = range(int(np.floor(np.log10(lo))), int(np.ceil(np.log10(hi))) + 1)
+    w = np.array([m * 10.0**e for e in decades for m in (1.0, 2.0, 5.0)])
+    return w[(w >= lo) & (w <= hi)]
+
+
+def _time_family(setup: ArmSetup, progress: ProgressFactory,
+                 limits: Limits | None = None) -> dict[str, Any]:
+    """[analysis.time_family]: exact step responses over the family, per input stepped."""
+    from .. import analysis as an
+
+    cfg = setup.config
+    spec = cfg.analysis.time_family
+    members = _family_members(setup, spec.family, limits, spec.n, spec.seed)
+    n = int(round(cfg.simulation.horizon / cfg.simulation.dt))
+    t = np.linspace(0.0, n * cfg.simulation.dt, n + 1)
+    out = {"spec": spec, "family": members, "responses": {}}
+    for name in spec.responses:
+        out["responses"][name] = an.family_step_responses(
+            setup.controller, members, t, H=setup.H, input=name,
+            progress=progress(f"time family, step of {name}"), limits=limits)
+    return out
+
+
+def _vm_map(setup: ArmSetup, progress: ProgressFactory, limits: Limits | None) -> Any:
     from ..analysis import vector_margin_map
 
     K = np.asarray(setup.config.analysis.vm_map_K)
@@ -186,50 +252,73 @@ def _vm_map(setup: ArmSetup, progress: ProgressFactory) -> Any:
     chunks = min(Td.size, 20)
     executor = ProgressExecutor(progress("VM map"), chunks)
     return vector_margin_map(setup.controller, setup.true_plant, K=K, Td=Td, executor=executor,
-                                chunks=chunks)
+                             chunks=chunks, limits=limits)
 
 
-def _family_members(setup: Any, family: str) -> Any:
-    """The family built by :mod:`smithpred.analysis` from [plant.uncertainty]."""
+def _family_members(setup: ArmSetup, family: str, limits: Limits | None,
+                    n: int | None = None, seed: int | None = None) -> Any:
+    """The family built by :mod:`smithpred.analysis` from [plant.uncertainty] (Monte-Carlo
+    size and seed of [analysis.robustness] unless given)."""
     from .. import analysis as an
 
     cfg = setup.config
     values = set(cfg.uncertainty.relative.values())
     rel = values.pop() if len(values) == 1 else dict(cfg.uncertainty.relative)
-    try:
-        if family == "one_at_a_time":
-            return an.one_at_a_time(setup.model, rel=rel)
-        if family == "corners":
-            return an.corners(setup.model, rel=rel)
-        return an.monte_carlo(setup.model, rel=rel, n=cfg.analysis.monte_carlo_n,
-                              seed=cfg.analysis.seed)
-    except SmithPredError as exc:
-        raise ConfigError(cfg.source, [Issue("plant.uncertainty", f"{family}: {exc}")]) from None
+    if family == "one_at_a_time":
+        return an.one_at_a_time(setup.model, rel=rel)
+    if family == "corners":
+        return an.corners(setup.model, rel=rel, limits=limits)
+    return an.monte_carlo(setup.model, rel=rel,
+                          n=cfg.analysis.monte_carlo_n if n is None else n,
+                          seed=cfg.analysis.seed if seed is None else seed, limits=limits)
 
 
-def _robustness(setup: ArmSetup, family: str, omega: np.ndarray,
-                progress: ProgressFactory) -> Any:
+def _robustness(setup: ArmSetup, family: str, omega: np.ndarray, progress: ProgressFactory,
+                limits: Limits | None) -> Any:
     """The family and its :class:`smithpred.analysis.RobustStability` verdicts."""
     from .. import analysis as an
 
-    members = _family_members(setup, family)
+    members = _family_members(setup, family, limits)
     chunks = min(len(members), 20)
     executor = ProgressExecutor(progress(family), chunks)
     verdicts = an.robust_stability(setup.controller, setup.model, members, omega=omega,
-                                   executor=executor, chunks=chunks)
+                                   executor=executor, chunks=chunks, limits=limits)
     return members, verdicts
+
+
+#: Percentiles of the time-domain family study reported in analysis.json and the figure.
+TIME_FAMILY_PERCENTILES = (5.0, 50.0, 95.0)
+
+
+def time_family_json(tf: dict[str, Any]) -> dict[str, Any]:
+    """[analysis.time_family]: the family and per input the percentiles of the step
+    characteristics (settling time, rise time, overshoot, peak, peak torque)."""
+    spec = tf["spec"]
+    out: dict[str, Any] = {"family": spec.family, "members": len(tf["family"]),
+                           "seed": spec.seed, "percentiles": list(TIME_FAMILY_PERCENTILES),
+                           "responses": {}}
+    for name, fam in tf["responses"].items():
+        p = fam.percentiles(TIME_FAMILY_PERCENTILES).as_dict()
+        out["responses"][name] = {"percentiles": {k: [number_json(v) for v in vals]
+                                                  for k, vals in p.items()}}
+    return out
 
 
 def analysis_report(result: dict[str, Any]) -> dict[str, Any]:
     """The JSON of :func:`analyse`'s result: what ``smithpred analyze --json`` prints and the
-    web API's ``/api/analyze`` returns."""
+    web API's ``/api/analyze`` returns (the unstable verdicts first, then the margins, each
+    marked ``meaningful`` only when its loop is stable)."""
     summary: dict[str, Any] = {
         "file": result["file"],
-        "margins": {label: margins_json(m) for label, m in result["margins"].items()},
+        "unstable": dict(result["unstable"]),
+        "margins": {label: margins_json(m) | {"meaningful": label not in result["unstable"]}
+                    for label, m in result["margins"].items()},
     }
     if "vm_map" in result:
         summary["vm_map"] = vm_map_json(result["vm_map"])
     summary["robustness"] = {
         f: robustness_json(*pair) for f, pair in result["robustness"].items()
     }
+    if "time_family" in result:
+        summary["time_family"] = time_family_json(result["time_family"])
     return summary

@@ -7,6 +7,7 @@ from typing import Any
 
 from .build import ArmSetup
 from .jsonout import complex_json, number_json, tf_json
+from .keys import arm_keys
 
 __all__ = ["design_report"]
 
@@ -47,7 +48,14 @@ def design_report(setup: ArmSetup) -> dict[str, Any]:
     -------
     dict
         JSON-ready: the design (Q, C0, T0 of (2.8), closed-loop poles, interpolation residual),
-        the controller Cv of (2.3), the reference filter (2.5) and the Padé implementation (2.4).
+        the controller Cv of (2.3), the reference filter (2.5), the Padé implementation (2.4)
+        and, for a design with internal-model sinusoids, the Padé-consistent design
+        (``pade_consistent``, None otherwise).
+
+    Raises
+    ------
+    ConfigError
+        If the Padé implementation is refused (naming ``controller.pade_order``).
 
     Examples
     --------
@@ -61,7 +69,9 @@ def design_report(setup: ArmSetup) -> dict[str, Any]:
     cfg = setup.config
     d = setup.design
     c = setup.controller
-    pade = pade_implementation(c, order=cfg.controller.pade_order)
+    with arm_keys(cfg, "pade"):
+        pade = pade_implementation(c, order=cfg.controller.pade_order)
+        consistent = _pade_consistent(c, cfg.controller.pade_order) if d.sinusoids else None
     residuals = d.verify()
     r0 = cfg.controller.R0_hat
     return {
@@ -94,10 +104,30 @@ def design_report(setup: ArmSetup) -> dict[str, Any]:
         },
         "filter": {"omega_h": setup.omega_h},
         "pade": _pade_json(pade),
+        "pade_consistent": consistent,
+    }
+
+
+def _pade_consistent(controller: Any, order: int) -> dict[str, Any]:
+    """The design re-solved for the Padé predictor and its implementation (issue: 2.4 moves
+    the internal-model poles off the axis)."""
+    from dataclasses import replace
+
+    from ..design import pade_consistent_design, pade_implementation
+
+    d = pade_consistent_design(controller.design, order)
+    impl = pade_implementation(replace(controller, design_or_C0=d), order=order)
+    return {
+        "order": order,
+        "C0": tf_json(d.C0),
+        "interpolation_residual_max_relative": number_json(d.verify().max_relative),
+        "pade": _pade_json(impl),
     }
 
 
 def _pade_json(pade: Any) -> dict[str, Any]:
+    from ..design.display import half_plane
+
     return {
         "order": pade.order,
         "Cv1": tf_json(pade.Cv1),
@@ -107,7 +137,8 @@ def _pade_json(pade: Any) -> dict[str, Any]:
         "compensated": bool(pade.compensated),
         "system_type": int(pade.system_type),
         "sinusoid_poles": [
-            {"omega": p.omega, "pole": complex_json([p.pole])[0], "shift": p.shift}
+            {"omega": p.omega, "pole": complex_json([p.pole])[0], "shift": p.shift,
+             "half_plane": half_plane(p)}
             for p in pade.sinusoid_poles
         ],
     }

@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["complex_json", "number_json", "tf_json", "tf_polys"]
+__all__ = ["all_finite", "complex_json", "finite_json", "number_json", "tf_json", "tf_polys"]
 
 
 def tf_polys(sys_tf: Any) -> tuple[np.ndarray, np.ndarray]:
@@ -45,3 +45,31 @@ def number_json(value: Any) -> float | None:
         return None
     x = float(value)
     return x if np.isfinite(x) else None
+
+
+def finite_json(data: Any) -> Any:
+    """``data`` with every non-finite float replaced by None (JSON has no NaN or inf).
+
+    Examples
+    --------
+    >>> finite_json({"a": [1.0, float("nan")], "b": float("inf")})
+    {'a': [1.0, None], 'b': None}
+    """
+    if isinstance(data, dict):
+        return {k: finite_json(v) for k, v in data.items()}
+    if isinstance(data, list | tuple):
+        return [finite_json(v) for v in data]
+    if isinstance(data, float | np.floating):
+        return float(data) if np.isfinite(data) else None
+    return data
+
+
+def all_finite(*arrays: Any) -> bool:
+    """True when every entry of every array is finite (nothing NaN/inf to print or write).
+
+    Examples
+    --------
+    >>> all_finite([1.0, 2.0], 3.0), all_finite([1.0, float("inf")])
+    (True, False)
+    """
+    return all(bool(np.all(np.isfinite(np.asarray(a, dtype=float)))) for a in arrays)

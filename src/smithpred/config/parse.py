@@ -47,15 +47,44 @@ from .schema import (
     SignalSpec,
     SimulationSpec,
     SinusoidSpec,
+    TimeFamilySpec,
     UncertaintySpec,
 )
+from .tune import parse_tune
 
 __all__ = ["load_config", "parse_config"]
 
 _MODE = "an array of tables [[...modes]] with omega_tilde, zeta_tilde, omega, zeta"
-_RUN_NAME = re.compile(r"^[A-Za-z0-9_-]+$")
+_RUN_NAME = re.compile(r"[A-Za-z0-9_-]+")
+_RUN_NAME_MAX = 100
 _MAX_SAMPLES = 2_000_000
 _NEGATIVE = Check(lambda v: v < 0, "must be < 0")
+_MAX_CHARACTERS = 1_000_000
+_MAX_DEPTH = 100
+
+
+def _too_deep(text: str) -> int:
+    """The line where brackets first nest deeper than ``_MAX_DEPTH`` (strings and comments
+    skipped; 1 if no such line is found)."""
+    depth, line, quote, comment = 0, 1, "", False
+    for ch in text:
+        if ch == "\n":
+            line, comment = line + 1, False
+        elif comment:
+            continue
+        elif quote:
+            quote = "" if ch == quote else quote
+        elif ch in "\"'":
+            quote = ch
+        elif ch == "#":
+            comment = True
+        elif ch in "[{":
+            depth += 1
+            if depth > _MAX_DEPTH:
+                return line
+        elif ch in "]}":
+            depth -= 1
+    return 1
 
 
 def load_config(path: str | Path) -> ArmConfig:
@@ -68,7 +97,7 @@ def load_config(path: str | Path) -> ArmConfig:
     """
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        text = path.read_text(encoding="utf-8-sig")
     except OSError as exc:
         issue = Issue("", f"cannot read the file ({exc.strerror})")
         raise ConfigError(str(path), [issue]) from None
@@ -109,10 +138,19 @@ def parse_config(text: str, source: str = "<string>") -> ArmConfig:
     arm.toml: 1 problem
       plant.modes[1].zeta = 1.3: must be in (0, 1)
     """
+    text = text.removeprefix("\ufeff")  # a UTF-8 byte-order mark is not part of the document
+    if len(text) > _MAX_CHARACTERS:
+        raise ConfigError(source, [Issue("", f"the file has {len(text)} characters; an arm file "
+                                         f"has at most {_MAX_CHARACTERS}")])
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(source, [Issue("", f"not valid TOML: {exc}")]) from None
+    except RecursionError:
+        line = _too_deep(text)
+        raise ConfigError(source, [Issue("", f"not valid TOML for smithpred: arrays or tables "
+                                         f"nested deeper than {_MAX_DEPTH} levels (at line "
+                                         f"{line})")]) from None
     issues = Issues()
     root = Table(data, "", issues)
     plant_table = root.table("plant", required=True)
@@ -124,6 +162,7 @@ def parse_config(text: str, source: str = "<string>") -> ArmConfig:
     filt = _filter(root.table("filter"))
     simulation = _simulation(root.table("simulation"), issues)
     analysis = _analysis(root.table("analysis"), issues)
+    tune = parse_tune(root.table("tune"))
     root.finish()
     complete = plant and uncertainty and len(uncertainty.relative) == len(plant.parameter_names())
     if analysis and analysis.families and complete and not any(uncertainty.relative.values()):
@@ -145,6 +184,7 @@ def parse_config(text: str, source: str = "<string>") -> ArmConfig:
         simulation=simulation,
         analysis=analysis,
         source=source,
+        tune=tune,
     )
 
 
@@ -431,9 +471,13 @@ def _simulation(table: Table | None, issues: Issues) -> SimulationSpec | None:
     for k, run in enumerate(table.tables("runs", allowed="an array of tables [[simulation.runs]]")
                             or [], start=1):
         name = run.string("name", allowed="a string of letters, digits, _ and -")
-        if name is not None and not _RUN_NAME.match(name):
+        if name is not None and not _RUN_NAME.fullmatch(name):
             issues.bad_value(run.child_path("name"), name,
                              "must contain only letters, digits, _ and - (it names the files)")
+            name = None
+        elif name is not None and len(name) > _RUN_NAME_MAX:
+            issues.bad_value(run.child_path("name"), name,
+                             f"must have at most {_RUN_NAME_MAX} characters (it names the files)")
             name = None
         elif name is not None and name in names:
             issues.bad_value(
@@ -443,6 +487,11 @@ def _simulation(table: Table | None, issues: Issues) -> SimulationSpec | None:
             names[name] = k
         reference = _signal(run, "reference")
         load = _signal(run, "load")
+        for key, sig in (("reference", reference), ("load", load)):
+            if isinstance(sig, SignalSpec) and horizon is not None and sig.start >= horizon:
+                issues.bad_value(f"{run.child_path(key)}.start", sig.start,
+                                 f"must be < simulation.horizon = {horizon:g} (the signal would "
+                                 "never start)")
         run.finish()
         if reference is None and load is None:
             issues.add(run.path, "needs a reference or a load signal (or both)")
@@ -525,9 +574,44 @@ def _analysis(table: Table | None, issues: Issues) -> AnalysisSpec | None:
                         required=False, default=200)
         seed = rob.integer("seed", greater(0, strict=False), required=False, default=0)
         rob.finish()
+    time_family = _time_family(table.table("time_family"), issues)
     table.finish()
     bad = frequencies is None or n is None or seed is None
     bad = bad or (vm is not None and (vm_K is None or vm_Td is None))
-    if bad:
+    if bad or time_family is False:
         return None
-    return AnalysisSpec(frequencies, vm_K, vm_Td, families, n, seed)
+    return AnalysisSpec(frequencies, vm_K, vm_Td, families, n, seed, time_family or None)
+
+
+# [analysis.time_family] (issue 14): exact step responses over a plant family
+TIME_FAMILY_RESPONSES = ("r", "d")
+
+
+def _time_family(table: Table | None, issues: Issues) -> TimeFamilySpec | None | bool:
+    """The time-domain family study; None when absent, False when invalid."""
+    if table is None:
+        return None
+    family = table.raw("family")
+    allowed = "one of " + ", ".join(map(format_value, FAMILIES))
+    if family is None:
+        family = "monte_carlo"
+    elif family not in FAMILIES:
+        issues.bad_value(table.child_path("family"), family, f"must be {allowed}")
+        family = None
+    n = table.integer("n", Check(lambda v: 1 <= v <= 1_000_000, "must be in 1..1000000"),
+                      required=False, default=1000)
+    seed = table.integer("seed", greater(0, strict=False), required=False, default=0)
+    raw = table.raw("responses")
+    responses: tuple[str, ...] | None = ("r",)
+    inputs = "an array of " + ", ".join(map(format_value, TIME_FAMILY_RESPONSES))
+    if raw is not None:
+        if (not isinstance(raw, list) or not raw
+                or not all(r in TIME_FAMILY_RESPONSES for r in raw)):
+            issues.bad_value(table.child_path("responses"), raw, f"must be {inputs}")
+            responses = None
+        else:
+            responses = tuple(dict.fromkeys(raw))
+    table.finish()
+    if None in (family, n, seed, responses):
+        return False
+    return TimeFamilySpec(family, n, seed, responses)

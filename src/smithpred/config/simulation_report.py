@@ -3,7 +3,9 @@ simulate --json`` and the web API's ``/api/simulate``.
 
 Each run of ``[simulation]`` drives the velocity loop of Fig. 2.2 (true plant, Smith predictor,
 reference filter) with its reference r and load d (a torque at the plant input, y = P (u + d)),
-simulated with exact delays by :func:`smithpred.simulate.simulate`.
+simulated with exact delays by :func:`smithpred.simulate.simulate`. The report carries the
+loop's exact stability verdict (``stable``); a response that overflows double precision gets
+no metrics (nothing NaN or infinite is reported).
 """
 
 from __future__ import annotations
@@ -14,9 +16,11 @@ from typing import Any
 import numpy as np
 
 from .build import ArmSetup
-from .jsonout import number_json
+from .jsonout import all_finite, number_json
+from .keys import arm_keys
 
-__all__ = ["RunResult", "signal_samples", "simulate_runs", "simulation_report"]
+__all__ = ["RunResult", "closed_loop", "loop_is_stable", "signal_samples", "simulate_runs",
+           "simulation_report"]
 
 
 @dataclass(frozen=True)
@@ -72,8 +76,27 @@ def _metrics(run: Any, t: np.ndarray, r: np.ndarray, y: np.ndarray, u: np.ndarra
     return out | {"iae": float(iae(t, r - y)), "peak_abs_torque": float(np.max(np.abs(u)))}
 
 
-def simulate_runs(setup: ArmSetup) -> list[RunResult]:
+def closed_loop(setup: ArmSetup) -> Any:
+    """The velocity loop of Fig. 2.2 with the true plant (inputs r, d; outputs y, u)."""
+    from ..design import velocity_loop
+
+    with arm_keys(setup.config, "controller"):
+        return velocity_loop(setup.true_plant, setup.controller, H=setup.H)
+
+
+def loop_is_stable(setup: ArmSetup, loop: Any = None) -> bool:
+    """The exact stability verdict of the loop :func:`closed_loop` builds."""
+    from ..analysis import is_stable
+
+    loop = closed_loop(setup) if loop is None else loop
+    with arm_keys(setup.config, "analysis.margins"):
+        return bool(is_stable(loop))
+
+
+def simulate_runs(setup: ArmSetup, loop: Any = None) -> list[RunResult]:
     """Simulate every run of ``setup.config.simulation`` with the true plant (nothing written).
+
+    A run whose response is not finite (an unstable loop overflowing) gets no metrics.
 
     Examples
     --------
@@ -82,27 +105,29 @@ def simulate_runs(setup: ArmSetup) -> list[RunResult]:
     >>> [r.name for r in runs], float(runs[0].t[-1])
     (['reference_step', 'load_step', 'load_sinusoid'], 20.0)
     """
-    from ..design import velocity_loop
     from ..simulate import simulate
 
     sim = setup.config.simulation
-    loop = velocity_loop(setup.true_plant, setup.controller, H=setup.H)
+    loop = closed_loop(setup) if loop is None else loop
     n = int(round(sim.horizon / sim.dt))
     t = np.linspace(0.0, n * sim.dt, n + 1)
     results = []
-    for run in sim.runs:
+    for k, run in enumerate(sim.runs, start=1):
         r = signal_samples(run.reference, t)
         d = signal_samples(run.load, t)
-        resp = simulate(loop, t, np.vstack([r, d]))
+        with arm_keys(setup.config, f"simulation.runs[{k}]"):
+            resp = simulate(loop, t, np.vstack([r, d]))
         y, u = np.asarray(resp.y)[0], np.asarray(resp.y)[1]
-        results.append(RunResult(run.name, t, r, d, y, u, _metrics(run, t, r, y, u)))
+        metrics = _metrics(run, t, r, y, u) if all_finite(y, u) else {}
+        results.append(RunResult(run.name, t, r, d, y, u, metrics))
     return results
 
 
-def simulation_report(setup: ArmSetup, results: list[RunResult],
+def simulation_report(setup: ArmSetup, results: list[RunResult], stable: bool,
                       out: str | None = None) -> dict[str, Any]:
-    """The metrics of every run as JSON (``out``: the directory the CLI wrote, if any)."""
+    """The stability verdict and the metrics of every run as JSON (``out``: the directory the
+    CLI wrote, if any)."""
     report: dict[str, Any] = {"file": setup.config.source}
     if out is not None:
         report["out"] = out
-    return report | {"runs": {res.name: res.metrics for res in results}}
+    return report | {"stable": bool(stable), "runs": {res.name: res.metrics for res in results}}

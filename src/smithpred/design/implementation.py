@@ -9,14 +9,14 @@ approximant P_n = N_n/D_n. Then (1 − P_n)/s = (D_n − N_n)/(s D_n) is rationa
 a rational function of degree deg C0 + n whose coefficients are formed directly from the two
 low-order polynomials.
 
-Which properties survive (``../shared/design/MATH.md`` §5, checked here):
+Which properties survive (``docs/math/pade.md``, checked here):
 
 * Since P_n − e^(−T̂d s) = O(s^(2n+1)), F_pade = s + C0(1 − P_n) agrees with
   F = s + C0(1 − e^(−T̂d s)) up to s^(2n). A pole of Cv of order m0 at 0 (F has a zero of order
   m0 + 1) is therefore kept exactly for m0 ≤ 2n (type 1 and 2 already with n = 1), and the
   low-frequency gain (the residue lim s^m0 Cv1, or the DC gain for m0 = 0) is kept exactly for
-  m0 + 1 ≤ 2n. (MATH.md §5 states type 2 is kept "for n ≥ 2"; it is kept already for n = 1, but
-  with a residue off by 0.08% for the 2.3.2 example.)
+  m0 + 1 ≤ 2n. (Type 2 is thus kept already for n = 1, but with a residue off by 0.08% for the 2.3.2
+  example.)
 * The poles at ±jω_i are only approximately kept: :attr:`PadeImplementation.sinusoid_poles`
   reports where they moved. For the 2.3.3 example of 3.1 (ω_d = 1.5, T̂d = 0.2) Padé(2) moves
   them by 2.6e-6 rad/s, to 2.56e-6 ± 1.5000006j (just right of the axis); Padé(1) by 1.7e-3,
@@ -32,13 +32,19 @@ m0 + 1 ≤ 2n — for every design of 2.3 with the thesis's n = 2 — and matter
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 from math import factorial
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..errors import IllConditionedError, InvalidParameterError, InvalidSystemError
+from ..errors import (
+    IllConditionedError,
+    InvalidParameterError,
+    InvalidSystemError,
+    ModellingAssumptionWarning,
+)
 from ..lti import DelayLTI, from_control, gain, pade_coefficients, series, tf
 from .smith import SmithPredictor
 from .velocity import (
@@ -114,6 +120,11 @@ class PadeImplementation:
     low_frequency_gain: float
     sinusoid_poles: tuple[SinusoidPoleShift, ...] = field(default=())
 
+    def __repr__(self) -> str:
+        from .display import pade_text
+
+        return pade_text(self)
+
     @property
     def system(self) -> DelayLTI:
         """The rational controller as one block, inputs ("r", "y"), output ("u",): u = Cv (r − y).
@@ -162,15 +173,16 @@ def _exact_type(num: np.ndarray, den: np.ndarray, tau: float) -> int:
     return k - 1
 
 
-def pade_implementation(controller: SmithPredictor, order: int = 2,
+def pade_implementation(controller: SmithPredictor, order: int | None = None,
                         compensate: bool = True) -> PadeImplementation:
     """The Padé implementation of a Smith predictor's Cv1 (2.34) and Cv, (2.4).
 
     Parameters
     ----------
     controller : SmithPredictor
-    order : int
-        Padé order n >= 1 (the thesis uses 2).
+    order : int, optional
+        Padé order n >= 1: by default the order a Padé-consistent design was solved for
+        (:func:`~smithpred.design.velocity.pade_consistent_design`), else 2 (the thesis's).
     compensate : bool
         Multiply by the static-gain compensation K1p (2.4).
 
@@ -197,9 +209,18 @@ def pade_implementation(controller: SmithPredictor, order: int = 2,
         raise InvalidSystemError(
             f"pade_implementation needs a SmithPredictor; got {type(controller).__name__}"
         )
+    solved_for = controller.design.pade_order if controller.design is not None else None
+    if order is None:
+        order = solved_for or 2
     if isinstance(order, bool) or not isinstance(order, (int, np.integer)) or order < 1:
         raise InvalidParameterError("order", order, "the Padé order must be an integer >= 1")
     n = int(order)
+    if solved_for is not None and solved_for != n:
+        warnings.warn(
+            f"the design was solved for Padé order {solved_for}, the implementation uses {n}: "
+            "its internal-model poles are then only approximately on the axis",
+            ModellingAssumptionWarning, stacklevel=2,
+        )
     T, K = controller.Td_hat, controller.K_hat
     nc = np.asarray(controller.C0.num[0][0], float)
     dc = np.asarray(controller.C0.den[0][0], float)

@@ -1,6 +1,7 @@
 """Interpolation conditions of the internal-model design, solved as one linear system.
 
-``../shared/design/MATH.md`` §3. Let F(s) = s + C0(s)(1 − e^(−T̂d s)); Cv of (2.3) has a pole of
+``docs/math/internal-model-design.md``. Let F(s) = s + C0(s)(1 − e^(−T̂d s)); Cv of (2.3) has a
+pole of
 order m at s0 ≠ 0 iff F has a zero of order m there, and a pole of order m at 0 iff F has a zero of
 order m + 1 at 0 (F(0) = 0 always). With C0 = (a s + a² + s Q)/(s + a − Q) (2.8) and Q = N/D,
 multiplying F by (s + a − Q)·D gives a function that is linear in N:
@@ -20,10 +21,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from math import factorial
+from typing import Any
 
 import numpy as np
 
-from ..errors import IllConditionedError
+from .._checks import MAX_PHYSICAL, count, integer, nonnegative, positive, real_array
+from ..errors import IllConditionedError, InvalidParameterError
+from ..limits import Limits
 
 __all__ = [
     "InterpolationCondition",
@@ -91,18 +95,50 @@ class ConditionResiduals:
 
 
 def interpolation_conditions(
-    system_type: int, sinusoids: tuple[tuple[float, int], ...]
+    system_type: int, sinusoids: tuple[tuple[float, int], ...], *, limits: Limits | None = None
 ) -> tuple[InterpolationCondition, ...]:
-    """The conditions for Cv of type ``system_type`` with poles at ±jω_i of multiplicity m_i."""
+    """The conditions for Cv of type ``system_type`` with poles at ±jω_i of multiplicity m_i.
+
+    Their number is bounded by ``limits.max_design_order`` (:class:`smithpred.Limits`).
+    """
+    system_type = integer("system_type", system_type, minimum=0)
+    pairs = []
+    for i, item in enumerate(_sequence("sinusoids", sinusoids)):
+        if not isinstance(item, tuple | list) or len(item) != 2:
+            raise InvalidParameterError(f"sinusoids[{i}]", item, "must be a pair (omega, "
+                                        "multiplicity)")
+        pairs.append((positive(f"sinusoids[{i}].omega", item[0], max_abs=MAX_PHYSICAL),
+                      integer(f"sinusoids[{i}].multiplicity", item[1], minimum=1)))
+    r = system_type + 2 * sum(m for _, m in pairs)
+    count("system_type + 2·sum(multiplicity)", r, "max_design_order",
+          "interpolation conditions", limits, "lower the type or the multiplicities")
     out = [InterpolationCondition(0j, k) for k in range(1, system_type + 1)]
-    for omega, mult in sinusoids:
+    for omega, mult in pairs:
         out.extend(InterpolationCondition(1j * omega, k) for k in range(mult))
     return tuple(out)
 
 
+def _sequence(name: str, value: Any) -> list:
+    if isinstance(value, str | bytes | dict) or not hasattr(value, "__iter__"):
+        raise InvalidParameterError(name, value, "must be a sequence")
+    return list(value)
+
+
+def _conditions(conditions: Any) -> tuple[InterpolationCondition, ...]:
+    items = tuple(_sequence("conditions", conditions))
+    if not all(isinstance(c, InterpolationCondition) for c in items):
+        raise InvalidParameterError("conditions", conditions, "must be InterpolationConditions "
+                                    "(from interpolation_conditions)")
+    return items
+
+
+def _polynomial(name: str, value: Any) -> np.ndarray:
+    return np.atleast_1d(real_array(name, value, ndim=(0, 1), min_size=1))
+
+
 def number_of_equations(conditions: tuple[InterpolationCondition, ...]) -> int:
     """r, the number of real equations (one per condition at 0, two per condition at jω)."""
-    return sum(c.real_equations for c in conditions)
+    return sum(c.real_equations for c in _conditions(conditions))
 
 
 def _taylor(poly: np.ndarray, s0: complex, order: int) -> np.ndarray:
@@ -119,6 +155,21 @@ def _taylor_exp(tau: float, s0: complex, order: int) -> np.ndarray:
     """Ascending Taylor coefficients of e^(−tau s) at s0."""
     k = np.arange(order + 1)
     return np.exp(-tau * s0) * np.array([(-tau) ** i / factorial(i) for i in k])
+
+
+def _taylor_delay(tau: float, s0: complex, order: int, pade_order: int | None) -> np.ndarray:
+    """Ascending Taylor coefficients at s0 of e^(−tau s), or of its (n, n) Padé approximant
+    N_n/D_n when ``pade_order = n`` (series division; D_n has no zero on the axis)."""
+    if pade_order is None or tau == 0:
+        return _taylor_exp(tau, s0, order)
+    from ..lti.pade import pade_coefficients
+
+    num, den = pade_coefficients(tau, pade_order)
+    tn, td = _taylor(num, s0, order), _taylor(den, s0, order)
+    out = np.zeros(order + 1, dtype=complex)
+    for k in range(order + 1):
+        out[k] = (tn[k] - np.dot(out[:k], td[k:0:-1])) / td[0]
+    return out
 
 
 def _mul(x: np.ndarray, y: np.ndarray, order: int) -> np.ndarray:
@@ -156,9 +207,14 @@ def _equilibrated(M: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def solve_numerator(
-    a: float, Td_hat: float, D: np.ndarray, conditions: tuple[InterpolationCondition, ...]
+    a: float, Td_hat: float, D: np.ndarray, conditions: tuple[InterpolationCondition, ...],
+    pade_order: int | None = None,
 ) -> tuple[np.ndarray, float]:
-    """Solve the interpolation conditions for N (deg N = r − 1), MATH.md §3.
+    """Solve the interpolation conditions for N (deg N = r − 1), docs/math/internal-model-design.md.
+
+    With ``pade_order = n`` the conditions are those of the Padé-approximated predictor:
+    e^(−T̂d s) in Ψ is replaced by its (n, n) Padé approximant, so the rational Cv1 of the Padé
+    implementation (2.4) of that order has its internal-model poles exactly where asked.
 
     Parameters
     ----------
@@ -182,7 +238,14 @@ def solve_numerator(
     IllConditionedError
         If the equilibrated system's condition number exceeds :data:`COND_LIMIT`.
     """
+    a = positive("a", a, max_abs=MAX_PHYSICAL)
+    Td_hat = nonnegative("Td_hat", Td_hat, max_abs=MAX_PHYSICAL)
+    D = _polynomial("D", D)
+    conditions = _conditions(conditions)
     r = number_of_equations(conditions)
+    if D.size != max(r, 1):
+        raise InvalidParameterError("D", D.tolist(), f"must have r = {r} coefficients (degree "
+                                    "r - 1) for these conditions")
     if r == 0:
         return np.zeros(1), 1.0
     M = np.zeros((r, r))
@@ -190,7 +253,7 @@ def solve_numerator(
     row = 0
     for s0, orders in _by_point(conditions).items():
         K = max(orders)
-        tE = _taylor_exp(Td_hat, s0, K)
+        tE = _taylor_delay(Td_hat, s0, K, pade_order)
         ts = _taylor(np.array([1.0, 0.0]), s0, K)
         tA = _mul(_mul(_taylor(np.array([1.0, a]), s0, K), ts + a * (_one(K) - tE), K),
                   _taylor(D, s0, K), K)
@@ -217,17 +280,21 @@ def solve_numerator(
 
 def condition_residuals(
     Td_hat: float, c0_num: np.ndarray, c0_den: np.ndarray,
-    conditions: tuple[InterpolationCondition, ...],
+    conditions: tuple[InterpolationCondition, ...], pade_order: int | None = None,
 ) -> ConditionResiduals:
     """Residuals of the conditions for C0 = c0_num/c0_den, from Φ = s·den + num·(1 − e^(−T̂d s)).
 
     Φ = Ψ·(common factor) computed from C0's own coefficients, an independent path from the solve.
+    With ``pade_order``, e^(−T̂d s) is its Padé approximant (see :func:`solve_numerator`).
     """
+    Td_hat = nonnegative("Td_hat", Td_hat, max_abs=MAX_PHYSICAL)
+    c0_num, c0_den = _polynomial("c0_num", c0_num), _polynomial("c0_den", c0_den)
+    conditions = _conditions(conditions)
     absolute = np.zeros(len(conditions))
     relative = np.zeros(len(conditions))
     for i, c in enumerate(conditions):
         K = c.order
-        tE = _taylor_exp(Td_hat, c.point, K)
+        tE = _taylor_delay(Td_hat, c.point, K, pade_order)
         t_sd = _mul(_taylor(np.array([1.0, 0.0]), c.point, K), _taylor(c0_den, c.point, K), K)
         t_n = _taylor(c0_num, c.point, K)
         t_nE = _mul(t_n, tE, K)

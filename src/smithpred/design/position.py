@@ -18,7 +18,7 @@ demand ``r_v``) are built on it:
   controller for ``1/s`` with ``p`` in place of ``a``.
 
 Both give a nominal position loop ``T_p`` whose poles are those of the velocity loop (−a double
-for 2.3.1) and −p (double) (``../shared/design/MATH.md`` §6).
+for 2.3.1) and −p (double) (``docs/math/position-control.md``).
 
 Derivation of (2.39), checked numerically in ``tests/design/test_position.py``. Write
 ``C0 = c_n/c_d`` for the velocity controller, so ``P_p1 = n/d`` with ``n = c_n`` and
@@ -133,6 +133,11 @@ class PositionDesign:
     Tp_numerator: np.ndarray = field(repr=False)
     Tp_denominator: np.ndarray = field(repr=False)
     outer_numerator: np.ndarray = field(repr=False)
+
+    def __repr__(self) -> str:
+        from .display import position_design_text
+
+        return position_design_text(self)
 
     def nominal_Tp(self, Td: float | None = None) -> DelayLTI:
         """Closed-form nominal position loop ``T_p = num/den · e^(−Td s)`` (2.6.1/2.6.2).
@@ -324,7 +329,8 @@ def position_indirect(velocity_design: Any, p: float,
 
 def position_loop(plant: Any, velocity_controller: Any, position_design: PositionDesign,
                   H: Any = None) -> DelayLTI:
-    """The hierarchical position loop of Fig. 2.5 with the real plant (MATH.md §6).
+    """The hierarchical position loop of Fig. 2.5 with the real plant
+    (``docs/math/position-control.md``).
 
     ``torque = velocity_controller(r_v, velocity)``, ``velocity = P (torque + d)``,
     ``position = ∫ velocity``, ``r_v = Cp (H r_p − position)``.

@@ -1,6 +1,7 @@
 """Velocity-loop designs: the general internal-model design and the thesis's 2.3.1-2.3.4.
 
-``../shared/design/MATH.md`` §3. The designer chooses a (closed-loop poles at −a, double), the
+``docs/math/internal-model-design.md``. The designer chooses a (closed-loop poles at −a, double),
+the
 disturbances to reject (type m0 for polynomial disturbances of degree < m0, sinusoids ω_i with
 multiplicities m_i) and the other closed-loop poles (the roots of D). One linear solve gives
 Q = N/D, C0 from (2.8) and the nominal closed loop
@@ -20,9 +21,9 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .._checks import positive
-from .._checks import real_number as _real
+from .._checks import MAX_PHYSICAL, complex_array, integer, nonnegative, positive, real_array
 from ..errors import IllConditionedError, InvalidParameterError
+from ..limits import Limits
 from ..lti import DelayLTI, delay, series, tf
 from .interpolation import (
     RESIDUAL_LIMIT,
@@ -45,12 +46,13 @@ __all__ = [
     "constant_ramp_rejection",
     "constant_sinusoid_rejection",
     "constant_ramp_sinusoid_rejection",
+    "pade_consistent_design",
 ]
 
 
 @dataclass(frozen=True, eq=False)
 class VelocityDesign:
-    """Result of an internal-model velocity design (MATH.md §3).
+    """Result of an internal-model velocity design (docs/math/internal-model-design.md).
 
     Attributes
     ----------
@@ -81,6 +83,10 @@ class VelocityDesign:
     coefficients : mapping of str to float
         The thesis's named coefficients of the preset (e.g. b, c of (2.18)); empty for the
         general design. Read-only, like the arrays.
+    pade_order : int or None
+        None: the conditions hold for the exact predictor e^(−T̂d s). n: they were solved for
+        the Padé(n)-approximated predictor (:func:`pade_consistent_design`), so the Padé
+        implementation of order n has its internal-model poles exactly on the axis.
     """
 
     a: float
@@ -97,11 +103,20 @@ class VelocityDesign:
     condition_number: float
     name: str = "general"
     coefficients: Mapping[str, float] = field(default_factory=dict)
+    pade_order: int | None = None
+
+    def __repr__(self) -> str:
+        from .display import velocity_design_text
+
+        return velocity_design_text(self)
 
     def __post_init__(self) -> None:
+        if not isinstance(self.coefficients, Mapping):
+            raise InvalidParameterError("coefficients", self.coefficients, "must be a mapping")
         object.__setattr__(self, "coefficients", MappingProxyType(dict(self.coefficients)))
         for name in ("free_poles", "closed_loop_poles", "T0_numerator", "T0_real_zeros"):
-            arr = np.array(getattr(self, name), copy=True)
+            check = real_array if name.startswith("T0") else complex_array
+            arr = check(name, getattr(self, name), ndim=1)
             arr.setflags(write=False)
             object.__setattr__(self, name, arr)
 
@@ -113,7 +128,7 @@ class VelocityDesign:
         """
         return condition_residuals(
             self.Td_hat, np.asarray(self.C0.num[0][0], float), np.asarray(self.C0.den[0][0], float),
-            self.conditions,
+            self.conditions, self.pade_order,
         )
 
     @property
@@ -122,7 +137,8 @@ class VelocityDesign:
         return np.real(np.poly(self.closed_loop_poles))
 
     def nominal_T0(self, Td: float | None = None) -> DelayLTI:
-        """T0(s) = C0/(s + C0) · e^(−Td s), the nominal closed loop (2.11), MATH.md §2-§3.
+        """T0(s) = C0/(s + C0) · e^(−Td s), the nominal closed loop (2.11)
+        (``docs/math/smith-predictor.md``, ``docs/math/internal-model-design.md``).
 
         ``Td`` defaults to :attr:`Td_hat` (the nominal case Td = T̂d).
         """
@@ -133,22 +149,20 @@ class VelocityDesign:
 
 
 def _check_td(Td_hat: Any) -> float:
-    t = _real("Td_hat", Td_hat)
-    if t < 0:
-        raise InvalidParameterError("Td_hat", Td_hat, "the delay estimate must be >= 0 seconds")
-    return t
+    return nonnegative("Td_hat", Td_hat, "the delay estimate must be >= 0 seconds",
+                       max_abs=MAX_PHYSICAL)
 
 
 def _check_type(system_type: Any) -> int:
-    if isinstance(system_type, bool) or not isinstance(system_type, (int, np.integer)) or \
-            system_type < 0:
+    return integer("system_type", system_type, minimum=0,
+                   allowed="must be an integer >= 0 (the number of poles of Cv at 0)")
+
+
+def _check_sinusoids(sinusoids: Any, name: str = "sinusoids") -> tuple[tuple[float, int], ...]:
+    if isinstance(sinusoids, str | bytes | Mapping):
         raise InvalidParameterError(
-            "system_type", system_type, "must be an integer >= 0 (the number of poles of Cv at 0)"
+            name, sinusoids, "must be a sequence of (omega, multiplicity) pairs"
         )
-    return int(system_type)
-
-
-def _check_sinusoids(sinusoids: Any) -> tuple[tuple[float, int], ...]:
     try:
         items = list(sinusoids)
     except TypeError as exc:
@@ -163,16 +177,13 @@ def _check_sinusoids(sinusoids: Any) -> tuple[tuple[float, int], ...]:
             raise InvalidParameterError(
                 f"sinusoids[{i}]", item, "each entry is a pair (omega, multiplicity), e.g. (1.5, 1)"
             ) from exc
-        w = _real(f"sinusoids[{i}].omega", omega)
-        if w <= 0:
-            raise InvalidParameterError(
-                f"sinusoids[{i}].omega", omega,
-                "must be > 0 (a constant disturbance is handled by system_type, not a sinusoid)",
-            )
-        if isinstance(mult, bool) or not isinstance(mult, (int, np.integer)) or mult < 1:
-            raise InvalidParameterError(
-                f"sinusoids[{i}].multiplicity", mult, "must be an integer >= 1"
-            )
+        where = name if name != "sinusoids" else f"sinusoids[{i}].omega"
+        w = positive(
+            where, omega,
+            "must be > 0 (a constant disturbance is handled by system_type, not a sinusoid)",
+            max_abs=MAX_PHYSICAL,
+        )
+        mult = integer(f"sinusoids[{i}].multiplicity", mult, minimum=1)
         for j, (w_prev, _) in enumerate(out):
             if abs(w - w_prev) <= 1e-14 * max(w, w_prev):
                 raise InvalidParameterError(
@@ -185,18 +196,13 @@ def _check_sinusoids(sinusoids: Any) -> tuple[tuple[float, int], ...]:
 
 
 def _check_free_poles(free_poles: Any, expected: int) -> np.ndarray:
-    try:
-        p = np.atleast_1d(np.asarray(free_poles, dtype=complex)).reshape(-1)
-    except (TypeError, ValueError) as exc:
-        raise InvalidParameterError("free_poles", free_poles, "must be complex numbers") from exc
+    p = np.atleast_1d(complex_array("free_poles", free_poles, ndim=(0, 1), max_abs=MAX_PHYSICAL))
     if p.size != expected:
         raise InvalidParameterError(
             "free_poles", free_poles,
             f"this design has {expected + 1} real interpolation equation(s), so it needs exactly "
             f"{expected} free pole(s) (deg D = r - 1); got {p.size}",
         )
-    if not np.all(np.isfinite(p)):
-        raise InvalidParameterError("free_poles", free_poles, "every pole must be finite")
     if np.any(p.real >= 0):
         raise InvalidParameterError(
             "free_poles", free_poles, "every free pole must lie in the open left half-plane "
@@ -227,11 +233,24 @@ def _real_zeros(num: np.ndarray) -> np.ndarray:
 
 
 def _design(Td_hat: float, a: float, system_type: int, sinusoids: tuple[tuple[float, int], ...],
-            D: np.ndarray, free_poles: np.ndarray, name: str) -> VelocityDesign:
+            D: np.ndarray, free_poles: np.ndarray, name: str,
+            pade_order: int | None = None, limits: Limits | None = None) -> VelocityDesign:
     import control
 
-    conditions = interpolation_conditions(system_type, sinusoids)
-    N, cond = solve_numerator(a, Td_hat, D, conditions)
+    conditions = interpolation_conditions(system_type, sinusoids, limits=limits)
+    overflow = IllConditionedError(
+        f"the design overflows double precision (a = {a:g}, Td_hat = {Td_hat:g}, poles up to "
+        f"{float(np.max(np.abs(free_poles), initial=a)):.3g}, frequencies up to "
+        f"{max((w for w, _ in sinusoids), default=0.0):.3g} rad/s): a·Td_hat and the poles' "
+        "and frequencies' magnitudes must stay moderate"
+    )
+    try:
+        with np.errstate(all="ignore"):
+            N, cond = solve_numerator(a, Td_hat, D, conditions, pade_order)
+    except np.linalg.LinAlgError:
+        raise overflow from None
+    if not (np.all(np.isfinite(N)) and np.all(np.isfinite(D))):
+        raise overflow
     Q = control.tf(N, D)
     C0 = c0_from_q(a, Q)
     design = VelocityDesign(
@@ -240,9 +259,10 @@ def _design(Td_hat: float, a: float, system_type: int, sinusoids: tuple[tuple[fl
         closed_loop_poles=np.concatenate([[-a, -a], free_poles]).astype(complex),
         T0_numerator=np.asarray(C0.num[0][0], float),
         T0_real_zeros=_real_zeros(np.asarray(C0.num[0][0], float)),
-        conditions=conditions, condition_number=cond, name=name,
+        conditions=conditions, condition_number=cond, name=name, pade_order=pade_order,
     )
-    worst = design.verify().max_relative
+    with np.errstate(all="ignore"):
+        worst = design.verify().max_relative
     if not worst <= RESIDUAL_LIMIT:
         raise IllConditionedError(
             f"the solved design misses its interpolation conditions (relative residual "
@@ -258,8 +278,11 @@ def internal_model_design(
     system_type: int = 1,
     sinusoids: Sequence[tuple[float, int]] = (),
     free_poles: Sequence[complex] = (),
+    *,
+    limits: Limits | None = None,
 ) -> VelocityDesign:
-    """General internal-model design of C0 for the Smith predictor (2.3), MATH.md §3.
+    """General internal-model design of C0 for the Smith predictor (2.3),
+    ``docs/math/internal-model-design.md``.
 
     Parameters
     ----------
@@ -277,6 +300,8 @@ def internal_model_design(
         r = system_type + 2·Σ multiplicities is the number of real equations (2.9).
         With r = 0 (type 0, no sinusoids) Q = 0 and C0 = a, kept unreduced as
         (a s + a²)/(s + a) so that T0's numerator and denominator keep their general form.
+    limits : smithpred.Limits, optional
+        ``max_design_order`` bounds r (default 40).
 
     Returns
     -------
@@ -304,23 +329,72 @@ def internal_model_design(
     Td_hat = _check_td(Td_hat)
     system_type = _check_type(system_type)
     sinusoids = _check_sinusoids(sinusoids)
-    r = number_of_equations(interpolation_conditions(system_type, sinusoids))
+    r = number_of_equations(interpolation_conditions(system_type, sinusoids, limits=limits))
     poles = _check_free_poles(free_poles, max(r - 1, 0))
     D = np.real(np.poly(poles)) if poles.size else np.array([1.0])
-    return _design(Td_hat, a, system_type, sinusoids, D, poles, "general")
+    return _design(Td_hat, a, system_type, sinusoids, D, poles, "general", limits=limits)
 
 
+
+
+def pade_consistent_design(design: VelocityDesign, order: int = 2) -> VelocityDesign:
+    """The same design re-solved for the Padé-approximated predictor of the implementation (2.4).
+
+    The Padé implementation replaces e^(−T̂d s) in Cv1 by its (n, n) Padé approximant, which
+    moves the ±jω poles of the internal model slightly (for 2.3.3 into the right half-plane,
+    +2.6e-6 ± 1.5j). Here the interpolation conditions are solved with that approximant in place
+    of the exponential, so the rational Cv1 of
+    ``pade_implementation(SmithPredictor(result, K̂), order)`` has its poles at 0 and ±jω
+    exactly, while the closed-loop poles −a, −a and the free poles are kept. The predictor then
+    differs from the exact one by the Padé error, as any Padé implementation does.
+
+    Parameters
+    ----------
+    design : VelocityDesign
+        An exact-predictor design (any preset or :func:`internal_model_design`).
+    order : int
+        Padé order n >= 1 of the implementation it is for.
+
+    Returns
+    -------
+    VelocityDesign
+        With ``pade_order = order``; its :meth:`~VelocityDesign.verify` checks the Padé
+        conditions.
+
+    Examples
+    --------
+    >>> import numpy as np, smithpred as sp
+    >>> d = sp.design.constant_sinusoid_rejection(a=1, e=2, f=3, omega_d=1.5, Td_hat=0.2)
+    >>> impl = sp.design.pade_implementation(sp.SmithPredictor(pade_consistent_design(d), 20.0))
+    >>> abs(impl.sinusoid_poles[0].pole.real) < 1e-12
+    True
+    """
+    if not isinstance(design, VelocityDesign):
+        raise InvalidParameterError("design", design, "must be a VelocityDesign")
+    if isinstance(order, bool) or not isinstance(order, (int, np.integer)) or order < 1:
+        raise InvalidParameterError("order", order, "the Padé order must be an integer >= 1")
+    if design.system_type > 2 * order:
+        raise InvalidParameterError(
+            "order", order, f"a Padé order n keeps a pole of order <= 2n at 0; this design has "
+            f"type {design.system_type}: use order >= {(design.system_type + 1) // 2}",
+        )
+    free = np.asarray(design.free_poles, dtype=complex)
+    D = np.real(np.poly(free)) if free.size else np.array([1.0])
+    base = design.name.split(",")[0]
+    return _design(design.Td_hat, design.a, design.system_type, design.sinusoids, D, free,
+                   f"{base}, Padé({int(order)})-consistent", pade_order=int(order))
 
 
 def _positive(name: str, value: Any) -> float:
-    return positive(name, value, "must be > 0 (it places closed-loop poles)")
+    return positive(name, value, "must be > 0 (it places closed-loop poles)",
+                    max_abs=MAX_PHYSICAL)
 
 
 def _preset(Td_hat: Any, a: Any, system_type: int, sinusoids: Any, D: np.ndarray,
             name: str) -> VelocityDesign:
     a = check_a(a)
     Td_hat = _check_td(Td_hat)
-    sinusoids = _check_sinusoids(sinusoids)
+    sinusoids = _check_sinusoids(sinusoids, "omega_d")
     return _design(Td_hat, a, system_type, sinusoids, D, np.roots(D).astype(complex), name)
 
 

@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import nonnegative
+from .._checks import nonnegative, real_array
 from ..errors import (
     DimensionMismatchError,
     InvalidParameterError,
@@ -36,21 +36,14 @@ def _rational(a, b, c, d, input_names=None, output_names=None) -> DelayLTI:
     )
 
 
-def _finite(name: str, value: Any) -> np.ndarray:
-    try:
-        arr = np.array(value, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InvalidParameterError(name, value, "must be an array of real numbers") from exc
-    if not np.all(np.isfinite(arr)):
-        raise InvalidParameterError(name, value, "every entry must be finite")
-    return arr
+def _matrix(name: str, value: Any) -> np.ndarray:
+    """A scalar or a 2-D real matrix (a scalar is 1 x 1); 1-D and 3-D arrays are refused."""
+    return np.atleast_2d(real_array(name, value, ndim=(0, 2)))
 
 
 def gain(k: Any, input_names: Any = None, output_names: Any = None) -> DelayLTI:
     """A static gain (scalar or matrix) as a DelayLTI."""
-    d = np.atleast_2d(_finite("gain", k))
-    if d.ndim != 2:
-        raise DimensionMismatchError(f"a gain must be a scalar or a matrix; got shape {d.shape}")
+    d = _matrix("gain", k)
     return _rational(
         np.zeros((0, 0)), np.zeros((0, d.shape[1])), np.zeros((d.shape[0], 0)), d,
         input_names, output_names,
@@ -58,40 +51,61 @@ def gain(k: Any, input_names: Any = None, output_names: Any = None) -> DelayLTI:
 
 
 def ss(
-    A: Any, B: Any, C: Any, D: Any, input_names: Any = None, output_names: Any = None
+    A: Any, B: Any = None, C: Any = None, D: Any = None, input_names: Any = None,
+    output_names: Any = None,
 ) -> DelayLTI:
-    """Rational state-space system ``x' = A x + B u, y = C x + D u``.
+    """Rational state-space system ``x' = A x + B u, y = C x + D u``; ``ss(sys)`` converts.
 
     Parameters
     ----------
     A, B, C, D : array_like
-        Real matrices (scalars are accepted for SISO first-order systems).
+        Real matrices (scalars are accepted for SISO first-order systems). With ``A`` alone,
+        ``A`` is a system: a python-control ``StateSpace``/``TransferFunction`` or a DelayLTI.
     input_names, output_names : sequence of str, optional
 
     Examples
     --------
-    >>> import smithpred as sp
+    >>> import control, smithpred as sp
     >>> sp.ss(-1.0, 1.0, 1.0, 0.0).evaluate(0.0)
     (1+0j)
+    >>> sp.ss(control.ss(-2.0, 1.0, 1.0, 0.0)).evaluate(0.0)
+    (0.5+0j)
     """
-    a = np.atleast_2d(_finite("A", A))
-    if a.size == 0:
-        a = np.zeros((0, 0))
+    if B is None and C is None and D is None:
+        return _converted(A, input_names, output_names, missing="B")
+    if B is None or C is None or D is None:
+        missing = [n for n, v in (("B", B), ("C", C), ("D", D)) if v is None]
+        raise InvalidParameterError(
+            missing[0], None, "give all of A, B, C, D, or a system alone as ss(sys)"
+        )
+    a = real_array("A", A, ndim=(0, 2))
+    a = np.zeros((0, 0)) if a.size == 0 else np.atleast_2d(a)
     n = a.shape[0]
     if a.shape != (n, n):
         raise DimensionMismatchError(f"A must be square; got shape {a.shape}")
-    d = np.atleast_2d(_finite("D", D))
+    d = _matrix("D", D)
     ny, nu = d.shape
-    b = _shaped("B", B, (n, nu))
-    c = _shaped("C", C, (ny, n))
+    why = f"A has {n} state(s), D has {ny} output(s) and {nu} input(s)"
+    b = _shaped("B", B, (n, nu), why, vector_ok=nu == 1)
+    c = _shaped("C", C, (ny, n), why, vector_ok=ny == 1)
     return _rational(a, b, c, d, input_names, output_names)
 
 
-def _shaped(name: str, value: Any, shape: tuple[int, int]) -> np.ndarray:
-    arr = _finite(name, value)
-    if arr.size != shape[0] * shape[1] or (arr.ndim == 2 and arr.shape != shape):
-        raise DimensionMismatchError(f"{name} must have shape {shape}; got {arr.shape}")
-    return arr.reshape(shape)
+def _shaped(name: str, value: Any, shape: tuple[int, int], why: str,
+            vector_ok: bool) -> np.ndarray:
+    """``value`` with exactly ``shape``; a scalar stands for a 1 x 1 matrix, and a 1-D array
+    for the one column of B (one input) or the one row of C (one output). Nothing else is
+    reshaped."""
+    arr = real_array(name, value, ndim=(0, 1, 2))
+    if arr.size == 0 and 0 in shape:
+        return np.zeros(shape)
+    if arr.ndim == 0 and shape == (1, 1):
+        return arr.reshape(1, 1)
+    if arr.ndim == 1 and vector_ok and arr.size == shape[0] * shape[1]:
+        return arr.reshape(shape)
+    if arr.shape != shape:
+        raise DimensionMismatchError(f"{name} must have shape {shape} ({why}); got {arr.shape}")
+    return arr
 
 
 def _siso_tf(num: np.ndarray, den: np.ndarray) -> DelayLTI:
@@ -107,7 +121,13 @@ def _siso_tf(num: np.ndarray, den: np.ndarray) -> DelayLTI:
             f"improper transfer function (numerator degree {num.size - 1} > denominator degree "
             f"{den.size - 1}); smithpred systems must be proper",
         )
-    num, den = num / den[0], den / den[0]
+    with np.errstate(all="ignore"):
+        num, den = num / den[0], den / den[0]
+    if not (np.all(np.isfinite(num)) and np.all(np.isfinite(den))):
+        raise InvalidParameterError(
+            "den", den.tolist(), "its leading coefficient is too small next to the others "
+            "(normalising it overflows)"
+        )
     n = den.size - 1
     num = np.concatenate([np.zeros(den.size - num.size), num])
     d = num[0]
@@ -135,11 +155,15 @@ def _balanced(a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray) -> Del
     return _rational(a / t[:, None] * t[None, :], b / t[:, None], c * t[None, :], d)
 
 
-def tf(num: Any, den: Any, input_names: Any = None, output_names: Any = None) -> DelayLTI:
+def tf(num: Any, den: Any = None, input_names: Any = None, output_names: Any = None) -> Any:
     """Rational transfer function from polynomial coefficients (descending powers).
 
     ``num`` and ``den`` are 1-D for SISO systems, or nested lists ``num[i][j]``, ``den[i][j]`` for
     an ``ny × nu`` transfer matrix. Realised in state space (no polynomial products).
+    ``tf(sys)`` converts a python-control ``TransferFunction``/``StateSpace`` (or a DelayLTI).
+    ``tf('s')`` is the Laplace variable for rational expressions: it is python-control's
+    ``TransferFunction`` ``s`` (a DelayLTI must be proper), and an expression in it becomes a
+    DelayLTI when combined with one (``20 / s * sp.delay(0.2)``) or through ``tf(expr)``.
 
     Examples
     --------
@@ -147,7 +171,21 @@ def tf(num: Any, den: Any, input_names: Any = None, output_names: Any = None) ->
     >>> C0 = sp.tf([2.2, 1], [1, -0.2])
     >>> round(C0.evaluate(0.0).real, 12)
     -5.0
+    >>> s = sp.tf('s')
+    >>> G = 20 / s * sp.delay(0.2)
+    >>> G.delays, abs(G.evaluate(20j))
+    ((0.2,), 1.0)
+    >>> sp.tf((s + 1) / (s**2 + 3 * s + 2)).poles().real.round(12).tolist()
+    [-2.0, -1.0]
     """
+    if isinstance(num, str):
+        if num != "s" or den is not None:
+            raise InvalidParameterError("num", num, "the only variable name is 's' (tf('s'))")
+        import control
+
+        return control.tf("s")
+    if den is None:
+        return _converted(num, input_names, output_names)
     if _is_nested(num) or _is_nested(den):
         if not (_is_nested(num) and _is_nested(den)):
             raise DimensionMismatchError("num and den must both be nested for a transfer matrix")
@@ -155,12 +193,27 @@ def tf(num: Any, den: Any, input_names: Any = None, output_names: Any = None) ->
             raise DimensionMismatchError("num and den must have the same nesting shape")
         from .algebra import hstack, vstack
 
-        rows = [hstack([_siso_tf(_finite("num", n_), _finite("den", d_)) for n_, d_ in
-                        zip(rn, rd, strict=True)]) for rn, rd in zip(num, den, strict=True)]
+        rows = [hstack([_siso_tf(_poly(f"num[{i}][{j}]", n_), _poly(f"den[{i}][{j}]", d_))
+                        for j, (n_, d_) in enumerate(zip(rn, rd, strict=True))])
+                for i, (rn, rd) in enumerate(zip(num, den, strict=True))]
         sys = vstack(rows)
     else:
-        sys = _siso_tf(_finite("num", num), _finite("den", den))
+        sys = _siso_tf(_poly("num", num), _poly("den", den))
     return sys.with_names(input_names, output_names) if (input_names or output_names) else sys
+
+
+def _poly(name: str, value: Any) -> np.ndarray:
+    """Polynomial coefficients: a scalar or a 1-D array of finite reals."""
+    return np.atleast_1d(real_array(name, value, ndim=(0, 1)))
+
+
+def _converted(sys: Any, input_names: Any, output_names: Any, missing: str = "den") -> DelayLTI:
+    if not isinstance(sys, DelayLTI) and not hasattr(sys, "ninputs"):
+        raise InvalidParameterError(
+            missing, None, "is required unless the first argument is a system"
+        )
+    out = from_control(sys)
+    return out.with_names(input_names, output_names) if (input_names or output_names) else out
 
 
 def _is_nested(x: Any) -> bool:
@@ -198,29 +251,40 @@ def from_control(sys: Any) -> DelayLTI:
     if isinstance(sys, control.StateSpace):
         return _rational(
             np.asarray(sys.A, float), np.asarray(sys.B, float), np.asarray(sys.C, float),
-            np.asarray(sys.D, float),
+            np.asarray(sys.D, float), *_labels(sys),
         )
     if isinstance(sys, control.TransferFunction):
         nums, dens = sys.num, sys.den
         rows = [[_siso_tf(np.asarray(nums[i][j], float), np.asarray(dens[i][j], float))
                  for j in range(sys.ninputs)] for i in range(sys.noutputs)]
         if sys.ninputs == 1 and sys.noutputs == 1:
-            return rows[0][0]
-        from .algebra import hstack, vstack
+            out = rows[0][0]
+        else:
+            from .algebra import hstack, vstack
 
-        return vstack([hstack(r) for r in rows])
+            out = vstack([hstack(r) for r in rows])
+        return out.with_names(*_labels(sys))
     raise InvalidSystemError(
         f"expected a smithpred DelayLTI, a python-control StateSpace/TransferFunction or a "
         f"number/matrix; got {type(sys).__name__}"
     )
 
 
+def _labels(sys: Any) -> tuple[tuple[str, ...] | None, tuple[str, ...] | None]:
+    """python-control's signal labels, unless they are its defaults ``u[i]``/``y[i]``."""
+    def named(labels: Any, stem: str) -> tuple[str, ...] | None:
+        labels = tuple(labels or ())
+        default = tuple(f"{stem}[{i}]" for i in range(len(labels)))
+        return None if not labels or labels == default else labels
+
+    return (named(getattr(sys, "input_labels", None), "u"),
+            named(getattr(sys, "output_labels", None), "y"))
+
+
 def as_delay_lti(x: Any) -> DelayLTI:
     """Coerce a system-like value (DelayLTI, python-control object, scalar, matrix) to DelayLTI."""
     if isinstance(x, DelayLTI):
         return x
-    if isinstance(x, (int, float, np.integer, np.floating)) or (
-        isinstance(x, (np.ndarray, list, tuple)) and np.asarray(x).dtype.kind in "biuf"
-    ):
+    if isinstance(x, (int, float, np.integer, np.floating, np.ndarray, list, tuple)):
         return gain(x)
     return from_control(x)

@@ -14,34 +14,36 @@ closed by :math:`w_i(t) = z_i(t - \\tau_i)`. Its transfer matrix is
     G(s) = P_{11}(s) + P_{12}(s)\\,\\Delta(s)\\,(I - P_{22}(s)\\Delta(s))^{-1} P_{21}(s),\\quad
     \\Delta(s) = \\mathrm{diag}(e^{-s\\tau_i}),
 
-which is exact for any block diagram with delays inside loops (``../shared/design/MATH.md`` §1).
+which is exact for any block diagram with delays inside loops (``docs/math/delay-systems.md``).
 A rational system is a DelayLTI with no delays.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any
 
 import numpy as np
 
+from .._checks import complex_array, limits_of, real_array, real_number
 from ..errors import DimensionMismatchError, InvalidParameterError, UnsupportedOperationError
+from ..limits import Limits, check_memory
 
 __all__ = ["DelayLTI"]
 
 _MATRICES = ("A", "B1", "B2", "C1", "C2", "D11", "D12", "D21", "D22")
+_CHUNK_BYTES = 2**27  # scratch memory of one chunk of evaluation points
 
 
 def _as_matrix(name: str, value: Any, shape: tuple[int, int]) -> np.ndarray:
-    arr = np.array(value, dtype=float, copy=True)
+    arr = real_array(name, value)
     if arr.size == 0:
         arr = np.zeros(shape)
     if arr.ndim != 2 or arr.shape != shape:
         raise DimensionMismatchError(
             f"{name} has shape {arr.shape}; the other matrices require {shape}"
         )
-    if not np.all(np.isfinite(arr)):
-        raise InvalidParameterError(name, arr, "every entry must be finite")
     arr.setflags(write=False)
     return arr
 
@@ -51,7 +53,11 @@ def _names(kind: str, names: Any, count: int) -> tuple[str, ...] | None:
         return None
     if isinstance(names, str):
         names = (names,)
-    names = tuple(str(n) for n in names)
+    if isinstance(names, dict) or not hasattr(names, "__iter__"):
+        raise InvalidParameterError(f"{kind}_names", names, "must be a sequence of strings")
+    names = tuple(names)
+    if not all(isinstance(n, str) for n in names):
+        raise InvalidParameterError(f"{kind}_names", names, "must be a sequence of strings")
     if len(names) != count:
         raise DimensionMismatchError(f"{kind} names {names} given for {count} {kind}s")
     if len(set(names)) != len(names):
@@ -101,15 +107,15 @@ class DelayLTI:
     output_names: tuple[str, ...] | None = field(default=None)
 
     def __post_init__(self) -> None:
-        tau = np.array(self.tau, dtype=float, copy=True).reshape(-1)
-        if not np.all(np.isfinite(tau)) or np.any(tau <= 0):
+        tau = real_array("tau", self.tau, ndim=(0, 1)).reshape(-1)
+        if np.any(tau <= 0):
             raise InvalidParameterError("tau", tau.tolist(), "every delay must be finite and > 0")
         tau.setflags(write=False)
         object.__setattr__(self, "tau", tau)
         nw = tau.size
-        a = np.array(self.A, dtype=float)
+        a = real_array("A", self.A)
         n = a.shape[0] if a.size else 0
-        d11 = np.atleast_2d(np.array(self.D11, dtype=float))
+        d11 = np.atleast_2d(real_array("D11", self.D11, ndim=(0, 1, 2)))
         ny, nu = d11.shape
         shapes = {
             "A": (n, n),
@@ -182,7 +188,8 @@ class DelayLTI:
         return control.ss(self.A, b, c, d)
 
     def to_control(self):
-        """The system as a ``control.StateSpace``; only for rational systems.
+        """The system as a ``control.StateSpace`` with the signal names; only for rational
+        systems.
 
         Raises
         ------
@@ -196,7 +203,12 @@ class DelayLTI:
             )
         import control
 
-        return control.ss(self.A, self.B1, self.C1, self.D11)
+        names = {}
+        if self.input_names:
+            names["inputs"] = list(self.input_names)
+        if self.output_names:
+            names["outputs"] = list(self.output_names)
+        return control.ss(self.A, self.B1, self.C1, self.D11, **names)
 
     def to_tf(self):
         """The system as a ``control.TransferFunction`` (rational systems only)."""
@@ -215,32 +227,61 @@ class DelayLTI:
         )
 
     # ------------------------------------------------------------------ evaluation
-    def evaluate(self, s: Any) -> np.ndarray:
+    def evaluate(self, s: Any, *, limits: Limits | None = None) -> np.ndarray:
         """Exact transfer matrix at complex points ``s``.
 
         Parameters
         ----------
         s : complex or array_like of complex
             Evaluation points (a 1-D array, or a scalar).
+        limits : smithpred.Limits, optional
+            Bounds the memory of the evaluation (default :data:`smithpred.limits.DEFAULT_LIMITS`).
 
         Returns
         -------
         numpy.ndarray
             Shape ``(len(s),)`` for SISO systems and ``(ny, nu, len(s))`` otherwise; a scalar
             ``s`` gives a complex number (SISO) or an ``(ny, nu)`` array.
+
+        Raises
+        ------
+        InvalidParameterError
+            For non-numeric or non-finite points, or a point at a pole of the rational part.
+        WorkLimitError
+            If the evaluation would need more memory than ``limits`` allow.
         """
-        scalar = np.ndim(s) == 0
-        pts = np.atleast_1d(np.asarray(s, dtype=complex)).reshape(-1)
-        if not np.all(np.isfinite(pts)):
-            raise InvalidParameterError("s", s, "evaluation points must be finite")
-        g = self._evaluate(pts)  # (len, ny, nu)
+        return self._checked_evaluate("s", s, complex_array("s", s, ndim=(0, 1)), limits)
+
+    def _checked_evaluate(self, name: str, raw: Any, pts: np.ndarray,
+                          limits: Limits | None) -> np.ndarray:
+        scalar = pts.ndim == 0
+        pts = pts.reshape(-1)
+        n, m = self.nstates, self.ninputs + self.ndelays
+        check_memory(name, f"{pts.size} points", 16.0 * pts.size * self.noutputs * self.ninputs,
+                     limits_of(limits), "evaluate fewer points at a time")
+        per_point = 32.0 * (n * n + n * m + (self.noutputs + self.ndelays) * m + 1)
+        step = max(1, int(_CHUNK_BYTES // per_point))  # bounded scratch memory per chunk
+        try:
+            with np.errstate(all="ignore"):
+                g = np.concatenate([self._evaluate(pts[i:i + step])
+                                    for i in range(0, max(pts.size, 1), step)])
+        except np.linalg.LinAlgError:
+            raise InvalidParameterError(
+                name, raw, "must not contain a pole of the system (s I - A or the delay loop "
+                "is singular there)"
+            ) from None
+        if np.any(np.isnan(g)):
+            raise InvalidParameterError(
+                name, raw, "gives an undefined response (e^(-s tau) overflowing far in the "
+                "left half-plane, or a point too near a pole to resolve)"
+            )
         if self.is_siso:
             out = g[:, 0, 0]
             return complex(out[0]) if scalar else out
         out = np.moveaxis(g, 0, -1)
         return out[..., 0] if scalar else out
 
-    def frequency_response(self, omega: Any) -> np.ndarray:
+    def frequency_response(self, omega: Any, *, limits: Limits | None = None) -> np.ndarray:
         """Exact frequency response at the angular frequencies ``omega`` (rad/s).
 
         Returns shape ``(len(omega),)`` for SISO systems and ``(ny, nu, len(omega))`` otherwise.
@@ -252,15 +293,33 @@ class DelayLTI:
         >>> np.allclose(sp.delay(0.5).frequency_response(w), np.exp(-0.5j * w))
         True
         """
-        w = np.atleast_1d(np.asarray(omega, dtype=float)).reshape(-1)
-        if not np.all(np.isfinite(w)):
-            raise InvalidParameterError("omega", omega, "frequencies must be finite")
-        return self.evaluate(1j * w)
+        w = real_array("omega", omega, ndim=(0, 1))
+        return self._checked_evaluate("omega", omega, 1j * np.atleast_1d(w), limits)
 
     __call__ = evaluate
 
     def _evaluate(self, pts: np.ndarray) -> np.ndarray:
-        """Transfer matrix at each point: array ``(len(pts), ny, nu)``."""
+        """Transfer matrix at each point: array ``(len(pts), ny, nu)``; at a pole of the rational
+        part its limit, or ``inf`` where it diverges (:mod:`.evaluation`)."""
+        from .evaluation import limit_values, near_eigenvalues
+
+        eig = self._eigenvalues
+        near = near_eigenvalues(eig, pts)
+        out = np.empty((pts.size, self.noutputs, self.ninputs), dtype=complex)
+        try:
+            out[~near] = self._evaluate_direct(pts[~near])
+        except np.linalg.LinAlgError:  # a characteristic root of the delay closure at a point
+            for i in np.flatnonzero(~near):
+                try:
+                    out[i] = self._evaluate_direct(pts[i:i + 1])[0]
+                except np.linalg.LinAlgError:
+                    near[i] = True
+        for i in np.flatnonzero(near):
+            out[i] = limit_values(self, eig, complex(pts[i]))
+        return out
+
+    def _evaluate_direct(self, pts: np.ndarray) -> np.ndarray:
+        """The LFT formula at points that are not poles of the rational part."""
         n, nu, ny, nw = self.nstates, self.ninputs, self.noutputs, self.ndelays
         b = np.hstack([self.B1, self.B2])
         c = np.vstack([self.C1, self.C2])
@@ -277,23 +336,64 @@ class DelayLTI:
         lhs = np.eye(nw) - p22 * delta[:, None, :]
         return p11 + (p12 * delta[:, None, :]) @ np.linalg.solve(lhs, p21)
 
+    @cached_property
+    def _eigenvalues(self) -> np.ndarray:
+        return self.poles_rational()
+
     def poles_rational(self) -> np.ndarray:
         """Eigenvalues of ``A`` (the rational part's poles, not the loop's characteristic roots)."""
         return np.linalg.eigvals(self.A) if self.nstates else np.zeros(0, dtype=complex)
 
     def dcgain(self) -> np.ndarray | float:
-        """Gain at s = 0 (real part); a pole at 0 makes the rational solve fail."""
+        """Gain at s = 0 (real part): the limit ``G(0)``, ``inf`` where an entry diverges.
+
+        Examples
+        --------
+        >>> import smithpred as sp
+        >>> G = sp.tf([20], [1, 0]) * sp.delay(0.2)
+        >>> G.dcgain(), round(sp.feedback(G).dcgain(), 12)
+        (inf, 1.0)
+        """
         g = self.evaluate(0.0)
         return float(np.real(g)) if self.is_siso else np.real(g)
 
+    def poles(self) -> np.ndarray:
+        """Poles of a rational system (eigenvalues of ``A``); a typed error pointing to
+        :func:`smithpred.rightmost_roots` for a system with delays (:mod:`.interop`)."""
+        from .interop import poles
+
+        return poles(self)
+
+    def zeros(self) -> np.ndarray:
+        """Invariant zeros of a rational system; a typed error for a system with delays."""
+        from .interop import zeros
+
+        return zeros(self)
+
+    def to_frd(self, omega: Any):
+        """Exact frequency response as a ``control.FrequencyResponseData`` (:mod:`.interop`).
+
+        Examples
+        --------
+        >>> import numpy as np, smithpred as sp
+        >>> frd = (sp.tf([20], [1, 0]) * sp.delay(0.2)).to_frd([1.0, 20.0, 100.0])
+        >>> bool(np.isclose(abs(frd.eval(20.0)), 1.0))
+        True
+        """
+        from .interop import to_frd
+
+        return to_frd(self, omega)
+
     # ------------------------------------------------------------------ Padé
-    def pade(self, order: int | Any = 2):
+    def pade(self, order: int | Any = 2, *, limits: Limits | None = None):
         """Rational approximation: every delay replaced by its (n, n) Padé approximant.
 
         Parameters
         ----------
         order : int or sequence of int
             One order for every delay, or one per delay (in the order of :attr:`delays`).
+        limits : smithpred.Limits, optional
+            ``max_pade_order`` bounds the order (default 20).
 
         Returns
         -------
@@ -301,7 +401,7 @@ class DelayLTI:
         """
         from .pade import pade_system
 
-        return pade_system(self, order)
+        return pade_system(self, order, limits=limits)
 
     # ------------------------------------------------------------------ indexing
     def _index(self, key: Any, names: tuple[str, ...] | None, count: int, kind: str) -> list:
@@ -371,10 +471,11 @@ class DelayLTI:
     def __truediv__(self, other: Any) -> DelayLTI:
         from .algebra import invert, series
 
-        if np.isscalar(other):
-            if other == 0 or not np.isfinite(other):
+        if np.ndim(other) == 0 and not hasattr(other, "ninputs") and not hasattr(other, "num"):
+            k = real_number("divisor", other)
+            if k == 0:
                 raise InvalidParameterError("divisor", other, "must be finite and non-zero")
-            return series(1.0 / float(other), self)
+            return series(1.0 / k, self)
         return series(invert(other), self)
 
     def __rtruediv__(self, other: Any) -> DelayLTI:
@@ -396,18 +497,19 @@ class DelayLTI:
         return result
 
     def __repr__(self) -> str:
-        return (
-            f"DelayLTI(noutputs={self.noutputs}, ninputs={self.ninputs}, nstates={self.nstates}, "
-            f"delays={list(self.delays)})"
-        )
+        from .display import system_repr
+
+        return system_repr(self)
 
     def __str__(self) -> str:
-        lines = [repr(self)]
-        if self.input_names:
-            lines.append(f"  inputs:  {', '.join(self.input_names)}")
-        if self.output_names:
-            lines.append(f"  outputs: {', '.join(self.output_names)}")
-        return "\n".join(lines)
+        from .display import system_str
+
+        return system_str(self)
+
+    def _repr_latex_(self) -> str | None:
+        from .display import system_latex
+
+        return system_latex(self)
 
     @classmethod
     def from_control(cls, sys: Any) -> DelayLTI:

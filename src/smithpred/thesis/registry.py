@@ -40,6 +40,10 @@ ENTRY_MODULES: tuple[str, ...] = (
     "fig_3_14",
     "fig_load_step",
     "fig_load_sine",
+    "fig_digital",
+    "fig_identify",
+    "fig_family_time",
+    "beyond_tune",
 )
 
 

@@ -37,7 +37,13 @@ from fastapi.responses import (
 from ..config import ArmSetup, ConfigError, Issue, arm_toml, build, parse_document
 from ..config.analysis_report import analyse, analysis_report
 from ..config.design_report import design_report
-from ..config.simulation_report import simulate_runs, simulation_report
+from ..config.jsonout import finite_json
+from ..config.simulation_report import (
+    closed_loop,
+    loop_is_stable,
+    simulate_runs,
+    simulation_report,
+)
 from ..errors import SmithPredError
 from .live import live_report
 
@@ -131,7 +137,10 @@ def _simulate(document: Any) -> Any:
     setup = _setup(document)
     if not setup.config.simulation.runs:
         raise ConfigError(SOURCE, [Issue("simulation.runs", "the document has no runs")])
-    return simulation_report(setup, _computed("simulation", lambda: simulate_runs(setup)))
+    loop = _computed("simulation", lambda: closed_loop(setup))
+    stable = _computed("simulation", lambda: loop_is_stable(setup, loop))
+    return simulation_report(setup, _computed("simulation", lambda: simulate_runs(setup, loop)),
+                             stable)
 
 
 def _analyze(document: Any, progress: Any = None) -> Any:
@@ -191,7 +200,7 @@ def create_app(document: Any, allowed_hosts: list[str] | None = None) -> FastAPI
             return _error(exc.status, exc.issues)
         except ConfigError as exc:
             return _error(422, exc.issues)
-        return JSONResponse(result)
+        return JSONResponse(finite_json(result))
 
     @app.get("/", include_in_schema=False)
     def index() -> FileResponse:
@@ -272,7 +281,7 @@ def _stream(document: Any, slots: threading.BoundedSemaphore) -> Iterator[str]:
     def work() -> None:
         try:
             with slots:
-                lines.put({"result": _analyze(document, progress)})
+                lines.put({"result": finite_json(_analyze(document, progress))})
         except ConfigError as exc:
             lines.put({"error": "invalid arm document", "issues": _issues_json(exc.issues)})
         finally:
