@@ -41,12 +41,12 @@ def small_document(example_document):
     return doc
 
 
-def _cli_json(tmp_path, monkeypatch, capsys, doc, *command):
+def _cli_json(tmp_path, monkeypatch, capsys, doc, *command, code=0):
     """``smithpred COMMAND arm.toml ... --json`` on the file the API writes for ``doc``."""
     monkeypatch.chdir(tmp_path)
     (tmp_path / "arm.toml").write_text(arm_toml(doc), encoding="utf-8")
     capsys.readouterr()
-    assert main([command[0], "arm.toml", *command[1:], "--json"]) == 0
+    assert main([command[0], "arm.toml", *command[1:], "--json"]) == code
     return json.loads(capsys.readouterr().out)
 
 
@@ -82,6 +82,38 @@ def test_analyze_answer_is_the_cli_json(client, small_document, tmp_path, monkey
     cli = _cli_json(tmp_path, monkeypatch, capsys, small_document, "analyze", "--out", "out")
     assert api == cli
     assert set(api["margins"]) == {"true", "model"} and api["vm_map"]["points"] == 9
+
+
+def test_unstable_loop_and_time_family_answer_as_the_cli(client, small_document, tmp_path,
+                                                          monkeypatch, capsys):
+    small_document["plant"]["true"]["Td"] = 0.6  # three times the delay designed for
+    small_document["analysis"]["robustness"]["families"] = []
+    del small_document["analysis"]["vm_map"]
+    small_document["simulation"]["horizon"] = 2.0
+    small_document["analysis"]["time_family"] = {"family": "one_at_a_time"}
+    api = client.post("/api/analyze", json={"arm": small_document}).json()
+    cli = _cli_json(tmp_path, monkeypatch, capsys, small_document, "analyze", "--out", "out",
+                    code=3)
+    assert api == cli
+    assert set(api["unstable"]) == {"true"}
+    assert api["unstable"]["true"].startswith("closed loop UNSTABLE (exact verdict): rightmost")
+    assert not api["margins"]["true"]["stable"] and not api["margins"]["true"]["meaningful"]
+    assert api["margins"]["model"]["meaningful"]
+    tf = api["time_family"]
+    assert tf["family"] == "one_at_a_time" and tf["members"] == 16  # 8 parameters, 2 extremes
+    sim = client.post("/api/simulate", json={"arm": small_document}).json()
+    assert sim["stable"] is False
+
+
+def test_design_answer_has_the_pade_consistent_design(client, small_document):
+    rep = client.post("/api/design", json={"arm": small_document}).json()
+    pc = rep["pade_consistent"]
+    assert pc["order"] == rep["pade"]["order"] == small_document["controller"]["pade_order"]
+    assert pc["interpolation_residual_max_relative"] < 1e-8
+    # Padé(2) in the predictor moves the pole at j omega_d into the right half-plane (what
+    # `smithpred design` warns of); the re-solved design keeps it on the axis
+    assert [p["half_plane"] for p in rep["pade"]["sinusoid_poles"]] == ["right half-plane"]
+    assert [p["half_plane"] for p in pc["pade"]["sinusoid_poles"]] == ["on the axis"]
 
 
 def test_margins_are_analyze_without_the_sweeps(client, small_document):
