@@ -99,7 +99,6 @@ def test_the_issue_examples_of_the_api_are_typed():
         (lambda: sp.simulate(G, t, 1j * np.ones(5)), "u"),
         (lambda: sp.feedback(G, 1.0, sign=1j), "sign"),
         (lambda: sp.simulate(G, t, 1e308 * np.ones(5)), "u"),
-        (lambda: G.evaluate(-1.0), "s"),
         (lambda: G.frequency_response(["a"]), "omega"),
         (lambda: sp.tf([True], [1, 1]), "num"),
         (lambda: sp.delay(10**400), "tau"),
@@ -109,6 +108,8 @@ def test_the_issue_examples_of_the_api_are_typed():
         (lambda: sp.design.internal_model_design(0.2, 1.0, 2, free_poles=(-1e300,)),
          "free_poles"),
     ]
+    # at a pole the response diverges: evaluate says so with inf, never a LinAlgError
+    assert G.evaluate(-1.0) == complex(np.inf, 0.0)
     for call, name in cases:
         with pytest.raises(InvalidParameterError) as info:
             call()

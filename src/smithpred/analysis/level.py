@@ -1,4 +1,4 @@
-"""The largest uniform uncertainty level a controller tolerates (thesis 3.3, MATH.md §8).
+"""The largest uniform uncertainty level a controller tolerates (thesis 3.3, ``docs/math/robust-stability.md``).
 
 For a level ρ, every parameter of the nominal arm is moved by ±ρ (one at a time, the thesis's
 family of Fig. 3.10, or all ``2^p`` corners). :func:`stability_level` bisects ρ on

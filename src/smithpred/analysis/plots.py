@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from .._checks import real_array
 from ..errors import InvalidParameterError
 from ..lti import as_delay_lti
 from .margins import Margins
@@ -42,8 +43,8 @@ def _grid(sys, omega: Any, bode: bool = False) -> np.ndarray:
             if sys.ndelays:
                 w = w[w <= max(30.0 / float(np.min(sys.tau)), 10.0 * w[0])]
         return w
-    w = np.atleast_1d(np.asarray(omega, dtype=float)).reshape(-1)
-    if w.size < 2 or not np.all(np.isfinite(w)) or np.any(w <= 0):
+    w = real_array("omega", omega, ndim=1)
+    if w.size < 2 or np.any(w <= 0):
         raise InvalidParameterError("omega", omega, "at least 2 finite frequencies > 0 (rad/s)")
     return np.sort(w)
 

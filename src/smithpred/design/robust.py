@@ -9,10 +9,10 @@ the design that tolerates the most uncertainty of that shape minimises
 
 over Youla parameters Q that meet the interpolation conditions of :mod:`.interpolation` (the
 disturbances Cv must reject). ``S0 = 1 − T0`` is the nominal disturbance response divided by the
-plant (y/d = P0 S0, MATH.md §2), so a performance weight ``Wp`` shapes load rejection.
+plant (y/d = P0 S0, ``docs/math/smith-predictor.md``), so a performance weight ``Wp`` shapes load rejection.
 
 Convexity. Fix the poles of Q: ``Q = N/D`` with ``D = (s + a)^order`` (a Laguerre-type basis,
-complete as the order grows). Then (MATH.md §3)
+complete as the order grows). Then (``docs/math/internal-model-design.md``)
 
     T0(s) = ((a s + a²) D(s) + s N(s)) / ((s + a)² D(s)) · e^(−T̂d s)
 

@@ -66,7 +66,7 @@ def build(ctx: ThesisContext) -> Item:
                         "level_small_gain": None if lvl is None else lvl.small_gain,
                         "iae": _summary(ctx, c, t)["iae"] if name == "robust Q" else None}
     robust["robust Q"]["gamma"] = d.coefficients["gamma"]
-    fig, axes = new_figure(1, 2, width=12.0, height=4.2)
+    fig, axes = new_figure(1, 2, width=11.0, height=4.2)
     ax = axes[0, 0]
     ax.plot(t, base["y"], "--", label=f"thesis 2.3.3: IAE {fmt(base['iae'], 3)}")
     ax.plot(t, tuned["y"], label=f"tuned (a = {fmt(r.parameters['a'], 3)}, e = "
