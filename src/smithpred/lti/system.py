@@ -113,7 +113,7 @@ class DelayLTI:
         object.__setattr__(self, "tau", tau)
         nw = tau.size
         a = real_array("A", self.A)
-        n = a.shape[0] if a.size else 0
+        n = (a.shape[0] if a.ndim else 1) if a.size else 0
         d11 = np.atleast_2d(real_array("D11", self.D11, ndim=(0, 1, 2)))
         ny, nu = d11.shape
         shapes = {
