@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .._checks import MAX_PHYSICAL, positive
+from .._checks import MAX_PHYSICAL, positive, real_number
 from ..errors import InvalidParameterError, InvalidSystemError
 
 if TYPE_CHECKING:  # python-control is imported lazily (it takes seconds to import)
@@ -84,7 +84,7 @@ def _q_polynomials(Q: Any) -> tuple[np.ndarray, np.ndarray]:
     import control
 
     if isinstance(Q, (int, float, np.integer, np.floating)):
-        return np.array([float(Q)]), np.array([1.0])
+        return np.array([real_number("Q", Q, max_abs=MAX_PHYSICAL)]), np.array([1.0])
     if not isinstance(Q, control.TransferFunction) or Q.ninputs != 1 or Q.noutputs != 1:
         raise InvalidSystemError(
             f"Q must be a SISO control.TransferFunction or a number; got {type(Q).__name__}"

@@ -170,7 +170,8 @@ def tf(num: Any, den: Any, input_names: Any = None, output_names: Any = None) ->
         sys = vstack(rows)
     else:
         sys = _siso_tf(_poly("num", num), _poly("den", den))
-    return sys.with_names(input_names, output_names) if (input_names or output_names) else sys
+    named = input_names is not None or output_names is not None
+    return sys.with_names(input_names, output_names) if named else sys
 
 
 def _poly(name: str, value: Any) -> np.ndarray:
