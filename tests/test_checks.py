@@ -99,6 +99,8 @@ def test_the_issue_examples_of_the_api_are_typed():
         (lambda: sp.simulate(G, t, 1j * np.ones(5)), "u"),
         (lambda: sp.feedback(G, 1.0, sign=1j), "sign"),
         (lambda: sp.simulate(G, t, 1e308 * np.ones(5)), "u"),
+        (lambda: G.evaluate([1j, np.nan]), "s"),
+        (lambda: G.evaluate(np.ones((2, 2))), "s"),
         (lambda: G.frequency_response(["a"]), "omega"),
         (lambda: sp.tf([True], [1, 1]), "num"),
         (lambda: sp.delay(10**400), "tau"),
