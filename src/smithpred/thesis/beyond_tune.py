@@ -83,7 +83,7 @@ def build(ctx: ThesisContext) -> Item:
     ax.set_xticks(np.arange(3), names)
     ax.set_ylim(0.0, 1.2)
     style_axes(ax, "", "", legend=False)
-    ax.legend(fontsize="small", loc="upper center", ncol=1, framealpha=0.85)
+    ax.legend(fontsize=9, loc="upper center", ncol=1, framealpha=0.85)
     gain = 1 - tuned["iae"] / base["iae"]
     rows = [
         claim_row("Ch. 4: optimising the parameters for other measures is possible (tuned "
