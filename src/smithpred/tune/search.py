@@ -1,7 +1,7 @@
 """Tuning of the free design parameters under margin and robustness constraints (thesis Ch. 4).
 
 The thesis closes (Ch. 4): "optimization of these parameters for other performance and robustness
-measures is possible". :func:`tune` does it for the designs of (2.3):
+measures is possible". :func:`tune` does it for the designs of (2.3)::
 
     minimise J(x) over the box lower <= x <= upper
     subject to  VM(x) >= VM_min, DM(x) >= DM_min, GM_upper(x) >= GM_min,
