@@ -30,6 +30,7 @@ from .lti import (
     gain,
     hstack,
     invert,
+    moving_integral,
     parallel,
     series,
     ss,
@@ -94,3 +95,4 @@ __all__ += ["analysis", *analysis.__all__]
 __all__ += ["digital", "DiscreteController", "SampledLoop", "discretise", "sampled_loop"]
 __all__ += ["FrequencyResponseData", "Identification", "Multisine", "frequency_response_from_data",
             "identify_frequency_response", "identify_time_response", "multisine"]
+__all__ += ["moving_integral"]

@@ -18,6 +18,7 @@ from smithpred.design import (
     velocity_loop,
 )
 from smithpred.errors import InvalidParameterError, InvalidSystemError, ModellingAssumptionWarning
+from smithpred.lti import lower_distributed
 
 S = np.array([0.07j, 0.4j, 1.1j, 3.3j, 9j, 60j, 118j, 300j]) + 0.01
 ARM = sp.FlexibleArm.thesis()
@@ -41,11 +42,13 @@ def cv1_reference(C0, K, T, s):
 
 
 def test_moving_integral():
-    # (1 − e^(−T s))/s: entire, value T at 0; realised with an integrator (hidden root at 0)
+    # (1 − e^(−T s))/s: entire, value T at 0; an exact distributed delay (no states, no hidden
+    # root); lowered for the simulator it is an integrator and a delay (hidden root at 0)
     fir = moving_integral(0.2)
     np.testing.assert_allclose(fir.evaluate(S), (1 - np.exp(-0.2 * S)) / S, rtol=1e-12)
-    assert abs(fir.evaluate(1e-3) - 0.2) < 1e-3
-    assert np.min(np.abs(fir.poles_rational())) == 0.0  # the hidden root of the realisation
+    assert abs(fir.evaluate(1e-3) + np.expm1(-2e-4) / 1e-3) < 1e-16
+    assert fir.nstates == 0 and fir.distributed == (True,)
+    assert np.min(np.abs(lower_distributed(fir).poles_rational())) == 0.0
     assert moving_integral(0.0).evaluate(1j) == 0
     with pytest.raises(InvalidParameterError, match="T = "):
         moving_integral(-1.0)
@@ -92,8 +95,10 @@ def test_nominal_loop_2_3_3_and_disturbance_rejection():
     # constant and 1.5 rad/s disturbances are rejected: T_yd vanishes at 0 and ±1.5j
     assert abs(loop["y", "d"].evaluate(1e-6)) < 1e-4
     assert abs(loop["y", "d"].evaluate(1.5j)) < 1e-10
-    # one copy of Cv in the loop: plant (1) + C0 (3) + FIR integrator (1) states
-    assert loop.nstates == 5
+    # one copy of Cv in the loop: plant (1) + C0 (3) states, the FIR a distributed channel
+    # (lowered for simulation it adds its integrator)
+    assert loop.nstates == 4 and loop.distributed == (False, True)
+    assert lower_distributed(loop).nstates == 5
 
 
 def test_reference_filter_only_changes_r_to_y():

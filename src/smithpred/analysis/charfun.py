@@ -12,7 +12,9 @@ an entire function whose zeros are the characteristic roots of the realisation. 
 delay-to-delay paths of ``D22`` form no cycle (every loop through a delay passes through
 dynamics), ``det(I − D22 Δ) ≡ 1`` and the realisation is the retarded system
 ``x' = A x + Σ_k A_k x(t − θ_k)`` (:func:`retarded_form`), ``χ(s) = det(sI − A − Σ A_k e^(−sθ_k))``.
-Delay loops closed through ``D22`` alone (neutral systems) are not supported.
+Delay loops closed through ``D22`` alone (neutral systems) are not supported. On a distributed
+channel (``DelayLTI.distributed``) ``Δ_i = M_τi(s) = (1 − e^(−sτ_i))/s``, which decays like
+``1/|s|``: a ``D22`` cycle through it is not neutral, so only cycles through point delays are.
 """
 
 from __future__ import annotations
@@ -35,17 +37,20 @@ __all__ = [
 
 
 def check_retarded(sys: DelayLTI) -> None:
-    """Raise unless every delay loop of ``sys`` passes through dynamics (``|D22|`` nilpotent).
+    """Raise unless every delay loop of ``sys`` passes through dynamics or a distributed channel.
+
+    The test is that ``|D22|`` restricted to the point-delay channels is nilpotent.
 
     Raises
     ------
     UnsupportedOperationError
         For a neutral realisation (a delay loop closed through ``D22`` alone).
     """
-    nw = sys.ndelays
+    point = np.flatnonzero(~np.array(sys.distributed, dtype=bool))
+    nw = point.size
     if nw == 0:
         return
-    pattern = (np.abs(sys.D22) > 0).astype(float)
+    pattern = (np.abs(sys.D22[np.ix_(point, point)]) > 0).astype(float)
     if np.any(np.linalg.matrix_power(pattern, nw) > 0):
         raise UnsupportedOperationError(
             "the realisation has a delay loop with no dynamics in it (D22 has a cycle): a "
@@ -60,7 +65,7 @@ def characteristic_matrix(sys: DelayLTI, s: np.ndarray) -> np.ndarray:
     m = np.zeros((s.size, n + nw, n + nw), dtype=complex)
     m[:, :n, :n] = s[:, None, None] * np.eye(n) - sys.A
     if nw:
-        delta = np.exp(-s[:, None] * sys.tau[None, :])
+        delta = sys.delta(s)
         m[:, :n, n:] = -sys.B2[None, :, :] * delta[:, None, :]
         m[:, n:, :n] = -sys.C2
         m[:, n:, n:] = np.eye(nw) - sys.D22[None, :, :] * delta[:, None, :]
@@ -83,7 +88,8 @@ def tail_argument(sys: DelayLTI, omega: float) -> float | None:
     every ``|Im λ_i|``). For the delay factor, if the entrywise modulus ``|P22(jω)|`` has spectral
     radius below one for all larger ω, every eigenvalue ``1 − μ_i`` of ``I − P22 Δ`` stays in the
     right half plane, so the factor's argument moves continuously to 0: its change is
-    ``−Σ arg(1 − μ_i(jω))``. The radius is checked on a geometric grid up to ``10^4·omega``.
+    ``−Σ arg(1 − μ_i(jω))``. The radius is checked on a geometric grid up to ``10^4·omega``;
+    the columns of distributed channels are weighted by ``|M_τ(jω)| ≤ min(τ, 2/ω)``.
     """
     lam = np.linalg.eigvals(sys.A) if sys.nstates else np.zeros(0)
     if lam.size and omega <= np.max(np.abs(lam.imag)):
@@ -93,10 +99,12 @@ def tail_argument(sys: DelayLTI, omega: float) -> float | None:
         return rational
     probe = np.geomspace(omega, 1e4 * omega, 200)
     p22 = _p22(sys, 1j * probe)
-    radius = np.max(np.abs(np.linalg.eigvals(np.abs(p22))), axis=1)
+    dist = np.array(sys.distributed, dtype=bool)
+    bound = np.where(dist[None, :], np.minimum(sys.tau[None, :], 2.0 / probe[:, None]), 1.0)
+    radius = np.max(np.abs(np.linalg.eigvals(np.abs(p22) * bound[:, None, :])), axis=1)
     if np.any(radius >= 0.9):
         return None
-    mu = np.linalg.eigvals(p22[0] * np.exp(-1j * omega * sys.tau)[None, :])
+    mu = np.linalg.eigvals(p22[0] * sys.delta(1j * omega)[0][None, :])
     return rational - float(np.sum(np.angle(1.0 - mu)))
 
 
@@ -138,8 +146,19 @@ def retarded_form(sys: DelayLTI) -> RetardedForm:
 
     Each path ``i0 → i1 → … → ik`` of non-zero ``D22`` entries contributes
     ``B2[:, i0] · D22[i0, i1] ⋯ D22[i_{k−1}, i_k] · C2[i_k, :]`` with delay ``τ_i0 + … + τ_ik``;
-    equal delays (to ``1e-12`` relative) are merged.
+    equal delays (to ``1e-12`` relative) are merged. Distributed channels have no such form:
+    lower them first (:func:`smithpred.lti.lower_distributed`).
+
+    Raises
+    ------
+    UnsupportedOperationError
+        For a neutral realisation, or one with distributed channels.
     """
+    if sys.has_distributed:
+        raise UnsupportedOperationError(
+            "the realisation has distributed delays (moving integrals); the retarded form needs "
+            "point delays: apply smithpred.lti.lower_distributed first"
+        )
     check_retarded(sys)
     terms: dict[float, np.ndarray] = {}
     n = sys.nstates

@@ -22,7 +22,7 @@ import numpy as np
 from .._checks import integer
 from ..errors import IllConditionedError
 from ..limits import Limits, check_memory
-from ..lti import DelayLTI, as_delay_lti
+from ..lti import DelayLTI, as_delay_lti, lower_distributed
 from .charfun import RetardedForm, characteristic_phase, retarded_form
 from .contour import Piece, sample_path, winding_increments
 from .stability import is_pole, stability_report
@@ -148,7 +148,7 @@ def rightmost_roots(closed_loop: Any, n: int = 6, degree: int = 48,
     """
     n = integer("n", n, minimum=1)
     degree = integer("degree", degree, minimum=4)
-    sys = as_delay_lti(closed_loop)
+    sys = lower_distributed(as_delay_lti(closed_loop))
     size = sys.nstates + sys.ndelays * 4 * degree  # the degree may be doubled twice
     check_memory("degree", degree, 32.0 * size * size, limits, "lower the degree")
     form = retarded_form(sys)

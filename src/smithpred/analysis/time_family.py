@@ -36,7 +36,7 @@ from .._checks import positive
 from ..design.smith import controller_block
 from ..errors import InvalidParameterError, InvalidSystemError
 from ..limits import DEFAULT_LIMITS, Limits, check_memory, check_work
-from ..lti import DelayLTI, as_delay_lti, connect, gain
+from ..lti import DelayLTI, as_delay_lti, connect, gain, lower_distributed
 from ..plant import FlexibleArm
 from ..simulate.batch import Members, simulate_members
 from ..simulate.core import DEFAULT_TOL, _time_grid
@@ -202,13 +202,14 @@ def _arm_state_space(names: tuple[str, ...], values: np.ndarray):
 
 
 def _controller_part(controller: Any, H: Any) -> DelayLTI:
-    """The loop without the plant: inputs (r, y), output u (the reference filter inside)."""
+    """The loop without the plant: inputs (r, y), output u (the reference filter inside; distributed
+    delays lowered to an integrator and a point delay for the compiled loop)."""
     Hs = gain(1.0) if H is None else as_delay_lti(H)
     if not Hs.is_siso:
         raise InvalidSystemError(f"the reference filter H must be SISO; shape {Hs.shape}")
     C = controller_block(controller).with_names(["e_r", "e_y"], ["u"])
-    return connect([Hs.with_names(["r"], ["r_f"]), C], [("r_f", "e_r")],
-                   inputs=["r", "e_y"], outputs=["u"])
+    return lower_distributed(connect([Hs.with_names(["r"], ["r_f"]), C], [("r_f", "e_r")],
+                                     inputs=["r", "e_y"], outputs=["u"]))
 
 
 def _loop_members(K: DelayLTI, names: tuple[str, ...], values: np.ndarray) -> Members:

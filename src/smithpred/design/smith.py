@@ -3,13 +3,11 @@
     Cv(s) = R̂ε(s)^(-1)/K̂ · C0(s) / (1 + C0(s)(1 − e^(−T̂d s))/s),   R̂ε^(-1) = R̂0^(-1)/(1 + εs)².
 
 The inner block (1 − e^(−T̂d s))/s is the moving integral over the last T̂d seconds (an FIR filter).
-It is built here as (1/s)·(1 − e^(−T̂d s)), which is exact as a transfer function and fine for
-simulation from rest, but its realisation has a hidden root at s = 0 (the integrator's state is
-unobservable and uncontrollable from every input-output pair once the delayed copy is
-subtracted; with the plant's integrator, the loop then admits a continuum of equilibria no input
-excites). Transfer functions, frequency responses and simulations from rest are unaffected;
-stability verdicts must be those of the loop with a true FIR (``docs/math/smith-predictor.md``) and
-belong to :mod:`smithpred.analysis`.
+It is built here as the exact distributed-delay element :func:`smithpred.lti.moving_integral`
+(a channel w(t) = ∫_{t−T̂d}^t z of the LFT form): no integrator, so no hidden root at s = 0, and
+evaluated to full relative accuracy near s = 0. Consumers that only know point delays (the
+simulator, the root finder) lower it to an integrator and a point delay
+(:func:`smithpred.lti.lower_distributed`, exact from rest; ``docs/math/smith-predictor.md``).
 
 Controller protocol
 -------------------
@@ -32,7 +30,8 @@ from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 from .._checks import MAX_PHYSICAL, nonnegative, positive
 from ..errors import InvalidParameterError, InvalidSystemError, ModellingAssumptionWarning
-from ..lti import DelayLTI, as_delay_lti, connect, delay, feedback, gain, hstack, series, tf
+from ..lti import DelayLTI, as_delay_lti, connect, feedback, gain, hstack, series
+from ..lti import moving_integral as lti_moving_integral
 from ..plant import FlexibleArm
 from .velocity import VelocityDesign
 
@@ -61,15 +60,12 @@ class VelocityController(Protocol):
 
 
 def moving_integral(T: float) -> DelayLTI:
-    """(1 − e^(−T s))/s, the integral over the last T seconds, realised as (1/s)(1 − e^(−T s)).
+    """(1 − e^(−T s))/s, the integral over the last T seconds: ``smithpred.lti.moving_integral``.
 
-    Exact as a transfer function (entire, value T at s = 0); the realisation has the hidden root
-    at s = 0 described in the module docstring. T = 0 gives the zero gain.
+    An exact distributed-delay element (entire, value T at s = 0, no states and no hidden root);
+    T = 0 gives the zero gain.
     """
-    t = nonnegative("T", T, "the window length must be finite and >= 0 seconds")
-    if t == 0:
-        return gain(0.0)
-    return series(1.0 - delay(t), tf([1.0], [1.0, 0.0]))
+    return lti_moving_integral(T)
 
 
 def _c0_tf(value: Any) -> control.TransferFunction:

@@ -11,7 +11,8 @@ from .algebra import (
     vstack,
 )
 from .construct import as_delay_lti, delay, from_control, gain, ss, tf
-from .pade import pade_coefficients, pade_delay
+from .distributed import lower_distributed, moving_integral
+from .pade import pade_coefficients, pade_delay, pade_moving_integral
 from .system import DelayLTI
 
 __all__ = [
@@ -25,8 +26,11 @@ __all__ = [
     "gain",
     "hstack",
     "invert",
+    "lower_distributed",
+    "moving_integral",
     "pade_coefficients",
     "pade_delay",
+    "pade_moving_integral",
     "parallel",
     "series",
     "ss",

@@ -58,6 +58,7 @@ def append(*systems: Any) -> DelayLTI:
         D21=_bd(*(x.D21 for x in s)),
         D22=_bd(*(x.D22 for x in s)),
         tau=np.concatenate([x.tau for x in s]),
+        distributed=tuple(f for x in s for f in x.distributed),
         input_names=_joined([x.input_names for x in s]),
         output_names=_joined([x.output_names for x in s]),
     )
@@ -83,6 +84,7 @@ def io_map(sys: DelayLTI, left: np.ndarray | None = None, right: np.ndarray | No
         A=sys.A, B1=sys.B1 @ right, B2=sys.B2, C1=left @ sys.C1, C2=sys.C2,
         D11=left @ sys.D11 @ right, D12=left @ sys.D12, D21=sys.D21 @ right, D22=sys.D22,
         tau=sys.tau, input_names=input_names, output_names=output_names,
+        distributed=sys.distributed,
     )
 
 
@@ -141,6 +143,7 @@ def static_feedback(sys: DelayLTI, K: np.ndarray) -> DelayLTI:
         tau=sys.tau,
         input_names=sys.input_names,
         output_names=sys.output_names,
+        distributed=sys.distributed,
     )
 
 
@@ -294,7 +297,7 @@ def invert(sys: Any) -> DelayLTI:
     Di = np.linalg.inv(s.D11)
     return DelayLTI(
         A=s.A - s.B1 @ Di @ s.C1, B1=s.B1 @ Di, B2=s.B2, C1=-Di @ s.C1, C2=s.C2,
-        D11=Di, D12=s.D12, D21=s.D21, D22=s.D22, tau=s.tau,
+        D11=Di, D12=s.D12, D21=s.D21, D22=s.D22, tau=s.tau, distributed=s.distributed,
         input_names=s.output_names, output_names=s.input_names,
     )
 

@@ -12,7 +12,7 @@ from ..errors import InvalidParameterError
 from ..limits import DEFAULT_LIMITS, Limits, check_work
 from .system import DelayLTI
 
-__all__ = ["pade_coefficients", "pade_delay", "pade_system"]
+__all__ = ["pade_coefficients", "pade_delay", "pade_moving_integral", "pade_system"]
 
 
 def pade_coefficients(tau: float, order: int, *,
@@ -67,8 +67,45 @@ def pade_delay(tau: float, order: int, *, limits: Limits | None = None) -> Delay
     )
 
 
+def pade_moving_integral(tau: float, order: int, *, limits: Limits | None = None) -> DelayLTI:
+    """State-space realisation of ``(1 − Padé_n(e^(−tau s)))/s``, the factor ``s`` cancelled.
+
+    With ``Padé_n = D(−s)/D(s)``, ``D(s) − D(−s) = 2 Σ_{k odd} c_k (tau s)^k`` is divisible by
+    ``s``: the approximant is ``2 Σ_{k odd} c_k tau^k s^(k−1) / D(s)``, strictly proper of order
+    ``n`` with value ``2 c_1 tau = tau`` at 0 (``M_tau(0)``), and no pole at 0. Realised in
+    ``σ = tau s`` and scaled back like :func:`pade_delay`. Order 0 gives the zero gain.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> M = pade_moving_integral(0.2, 4)
+    >>> M.nstates, bool(abs(M.evaluate(0.0) - 0.2) < 1e-15)
+    (4, True)
+    >>> bool(abs(M.evaluate(2j) - (1 - np.exp(-0.4j)) / 2j) < 1e-9)
+    True
+    """
+    from .construct import _siso_tf, gain
+
+    n = _order(order, "order", limits)
+    t = positive("tau", tau)
+    if n == 0:
+        return gain(0.0)
+    _num, den = pade_coefficients(1.0, n, limits=limits)
+    c = den[::-1]  # ascending c_k
+    odd = np.zeros(n)  # ascending coefficients of 2 Σ_{k odd} c_k σ^(k−1)
+    odd[0:n:2] = 2.0 * c[1:n + 1:2]
+    unit = _siso_tf(odd[::-1], den)
+    return DelayLTI(
+        A=unit.A / t, B1=unit.B1 / t, B2=unit.B2, C1=unit.C1 * t, C2=unit.C2, D11=unit.D11 * t,
+        D12=unit.D12, D21=unit.D21, D22=unit.D22, tau=unit.tau,
+    )
+
+
 def pade_system(sys: DelayLTI, order: Any = 2, *, limits: Limits | None = None):
-    """``sys`` with each delay replaced by its Padé approximant, as a ``control.StateSpace``."""
+    """``sys`` with each delay replaced by its Padé approximant, as a ``control.StateSpace``.
+
+    Point delays get :func:`pade_delay`, distributed channels :func:`pade_moving_integral`.
+    """
     import control
 
     from .algebra import append, select, static_feedback
@@ -88,8 +125,9 @@ def pade_system(sys: DelayLTI, order: Any = 2, *, limits: Limits | None = None):
         D21=np.zeros((0, nu + nw)), D22=np.zeros((0, 0)), tau=[],
     )
     if nw:
-        blocks = append(rational, *[pade_delay(t, o, limits=limits)
-                                    for t, o in zip(sys.tau, orders, strict=True)])
+        blocks = append(rational, *[
+            (pade_moving_integral if d else pade_delay)(t, o, limits=limits)
+            for t, o, d in zip(sys.tau, orders, sys.distributed, strict=True)])
         # rational inputs [u; w], outputs [y; z]; Padé inputs z, outputs w.
         K = np.zeros((nu + 2 * nw, ny + 2 * nw))
         K[nu:nu + nw, ny + nw:] = np.eye(nw)  # w <- Padé outputs

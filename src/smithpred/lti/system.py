@@ -7,15 +7,18 @@ A :class:`DelayLTI` is the rational system
     \\dot x = A x + B_1 u + B_2 w,\\quad y = C_1 x + D_{11} u + D_{12} w,\\quad
     z = C_2 x + D_{21} u + D_{22} w,
 
-closed by :math:`w_i(t) = z_i(t - \\tau_i)`. Its transfer matrix is
+closed by the point delays :math:`w_i(t) = z_i(t - \\tau_i)` or, on the channels flagged
+``distributed``, by the distributed delays (moving integrals)
+:math:`w_i(t) = \\int_{t-\\tau_i}^{t} z_i(\\sigma)\\,d\\sigma`. Its transfer matrix is
 
 .. math::
 
     G(s) = P_{11}(s) + P_{12}(s)\\,\\Delta(s)\\,(I - P_{22}(s)\\Delta(s))^{-1} P_{21}(s),\\quad
-    \\Delta(s) = \\mathrm{diag}(e^{-s\\tau_i}),
+    \\Delta_i(s) = e^{-s\\tau_i} \\ \\text{or}\\ M_{\\tau_i}(s) = \\frac{1 - e^{-s\\tau_i}}{s},
 
 which is exact for any block diagram with delays inside loops (``docs/math/delay-systems.md``).
-A rational system is a DelayLTI with no delays.
+``M_τ`` is entire (value ``τ`` at 0): a distributed channel has no integrator and so no hidden
+root at ``s = 0``. A rational system is a DelayLTI with no delays.
 """
 
 from __future__ import annotations
@@ -59,6 +62,45 @@ def _names(kind: str, names: Any, count: int) -> tuple[str, ...] | None:
     return names
 
 
+def _flags(value: Any, count: int) -> tuple[bool, ...]:
+    if value is None:
+        return (False,) * count
+    flags = tuple(np.atleast_1d(np.asarray(value, dtype=object)).reshape(-1))
+    if not all(isinstance(f, (bool, np.bool_)) for f in flags):
+        raise InvalidParameterError("distributed", value, "one bool per delay channel")
+    if len(flags) != count:
+        raise DimensionMismatchError(f"distributed has {len(flags)} flag(s) for {count} delay(s)")
+    return tuple(bool(f) for f in flags)
+
+
+def moving_integral_response(s: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    """``M_τ(s) = (1 − e^(−sτ))/s`` at every ``(s, τ)`` pair (broadcast), to full relative accuracy.
+
+    Written ``τ φ(sτ)`` with ``φ(x) = (1 − e^(−x))/x``: a Taylor series
+    ``Σ_k (−x)^k/(k+1)!`` (20 terms, error below 1e-19) for ``|x| < 1``, the closed form beyond,
+    where it loses no digits. The direct form ``(1 − e^(−sτ))/s`` loses ``eps/|sτ|`` near 0.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> m = moving_integral_response(np.array([1e-9j, 2.0j]), np.array([0.2]))
+    >>> bool(abs(m[0] - 0.2) < 1e-12), bool(abs(m[1] - (1 - np.exp(-0.4j)) / 2j) < 1e-15)
+    (True, True)
+    """
+    s, tau = np.broadcast_arrays(np.asarray(s, dtype=complex), np.asarray(tau, dtype=float))
+    x = s * tau
+    small = np.abs(x) < 1.0
+    phi = np.empty(x.shape, dtype=complex)
+    xs = x[small]
+    acc = np.ones(xs.shape, dtype=complex)
+    for k in range(20, 0, -1):  # Horner on Σ_k (−x)^k / (k+1)!
+        acc = 1.0 - xs * acc / (k + 1)
+    phi[small] = acc
+    xl = x[~small]
+    phi[~small] = -np.expm1(-xl) / xl
+    return tau * phi
+
+
 @dataclass(frozen=True, eq=False)
 class DelayLTI:
     """Linear time-invariant system with exact internal delays (LFT form).
@@ -76,6 +118,10 @@ class DelayLTI:
         Delays in seconds, each finite and > 0.
     input_names, output_names : sequence of str, optional
         Signal names; used for display and for indexing by name.
+    distributed : sequence of bool, optional
+        One flag per delay channel: True makes channel i the moving integral
+        ``w_i(t) = ∫_{t−τ_i}^t z_i`` (``Δ_i = M_τi``) instead of the point delay. Default: all
+        point delays.
 
     Examples
     --------
@@ -99,6 +145,7 @@ class DelayLTI:
     tau: np.ndarray
     input_names: tuple[str, ...] | None = field(default=None)
     output_names: tuple[str, ...] | None = field(default=None)
+    distributed: tuple[bool, ...] | None = field(default=None)
 
     def __post_init__(self) -> None:
         tau = real_array("tau", self.tau, ndim=(0, 1)).reshape(-1)
@@ -107,6 +154,7 @@ class DelayLTI:
         tau.setflags(write=False)
         object.__setattr__(self, "tau", tau)
         nw = tau.size
+        object.__setattr__(self, "distributed", _flags(self.distributed, nw))
         a = np.array(self.A, dtype=float)
         n = a.shape[0] if a.size else 0
         d11 = np.atleast_2d(np.array(self.D11, dtype=float))
@@ -157,6 +205,11 @@ class DelayLTI:
     def delays(self) -> tuple[float, ...]:
         """The internal delays in seconds."""
         return tuple(float(t) for t in self.tau)
+
+    @property
+    def has_distributed(self) -> bool:
+        """True when some delay channel is a moving integral (see ``distributed``)."""
+        return any(self.distributed)
 
     @property
     def is_rational(self) -> bool:
@@ -297,9 +350,18 @@ class DelayLTI:
             return p
         p11, p12 = p[:, :ny, :nu], p[:, :ny, nu:]
         p21, p22 = p[:, ny:, :nu], p[:, ny:, nu:]
-        delta = np.exp(-pts[:, None] * self.tau[None, :])  # (len, nw)
+        delta = self.delta(pts)  # (len, nw)
         lhs = np.eye(nw) - p22 * delta[:, None, :]
         return p11 + (p12 * delta[:, None, :]) @ np.linalg.solve(lhs, p21)
+
+    def delta(self, s: np.ndarray) -> np.ndarray:
+        """``Δ(s)`` as an array ``(len(s), ndelays)``: ``e^(−sτ_i)`` or ``M_τi(s)`` per channel."""
+        s = np.atleast_1d(np.asarray(s, dtype=complex))
+        delta = np.exp(-s[:, None] * self.tau[None, :])
+        if self.has_distributed:
+            d = np.array(self.distributed)
+            delta[:, d] = moving_integral_response(s[:, None], self.tau[None, d])
+        return delta
 
     def poles_rational(self) -> np.ndarray:
         """Eigenvalues of ``A`` (the rational part's poles, not the loop's characteristic roots)."""
@@ -313,6 +375,9 @@ class DelayLTI:
     # ------------------------------------------------------------------ Padé
     def pade(self, order: int | Any = 2, *, limits: Limits | None = None):
         """Rational approximation: every delay replaced by its (n, n) Padé approximant.
+
+        A distributed channel ``M_τ`` becomes ``(1 − Padé_n(e^(−sτ)))/s`` with the factor ``s``
+        cancelled exactly (:func:`smithpred.lti.pade_moving_integral`).
 
         Parameters
         ----------
@@ -425,7 +490,8 @@ class DelayLTI:
     def __repr__(self) -> str:
         return (
             f"DelayLTI(noutputs={self.noutputs}, ninputs={self.ninputs}, nstates={self.nstates}, "
-            f"delays={list(self.delays)})"
+            f"delays={list(self.delays)}"
+            + (f", distributed={list(self.distributed)})" if self.has_distributed else ")")
         )
 
     def __str__(self) -> str:

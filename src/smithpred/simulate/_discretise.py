@@ -29,7 +29,7 @@ from math import comb, factorial
 import numpy as np
 from scipy.linalg import expm
 
-from ..lti import DelayLTI
+from ..lti import DelayLTI, lower_distributed
 
 __all__ = [
     "Discretisation", "Members", "StepBound", "choose_step", "discretise", "cached",
@@ -192,7 +192,8 @@ class Members:
 
     @classmethod
     def of(cls, sys: DelayLTI) -> Members:
-        """One DelayLTI as a single member."""
+        """One DelayLTI as a single member (distributed delays lowered, exact from rest)."""
+        sys = lower_distributed(sys)
         return cls(**{name: np.asarray(getattr(sys, name), dtype=float)[None] for name in
                       ("A", "B1", "B2", "C1", "C2", "D11", "D12", "D21", "D22", "tau")})
 

@@ -8,7 +8,9 @@ between internal steps — never a Padé approximation. The internal step is cho
 aligned with the output grid and, whenever possible, with every delay, so that the discontinuities
 travelling along the delays (at ``0, τ_i, τ_i + τ_j, ...``) fall on internal grid points. The
 output grid therefore does not change the accuracy. See ``docs/math/delay-systems.md`` for the
-LFT form and :mod:`smithpred.simulate._discretise` for the numerics.
+LFT form and :mod:`smithpred.simulate._discretise` for the numerics. Distributed delays (moving
+integrals, ``DelayLTI.distributed``) are first realised as an integrator and a point delay
+(:func:`smithpred.lti.lower_distributed`), which is exact from rest.
 """
 
 from __future__ import annotations
@@ -23,7 +25,7 @@ import numpy as np
 from .._checks import positive as _check_positive
 from ..errors import DimensionMismatchError, InvalidParameterError, UnsupportedOperationError
 from ..limits import DEFAULT_LIMITS, Limits, check_memory, check_work
-from ..lti import DelayLTI, as_delay_lti
+from ..lti import DelayLTI, as_delay_lti, lower_distributed
 from . import _kernel
 from ._discretise import HERMITE_ORDER, StepBound, cached
 
@@ -311,7 +313,7 @@ def simulate(sys: Any, t: Any, u: Any = None, *, tol: float = DEFAULT_TOL,
     >>> np.round(r.y, 12)
     array([0. , 0. , 0.5, 1. , 1.5])
     """
-    sys = as_delay_lti(sys)
+    sys = lower_distributed(as_delay_lti(sys))
     grid, dt = _time_grid(t)
     tol = _check_positive("tol", tol)
     if max_step is not None:
@@ -343,7 +345,7 @@ def step_response(sys: Any, t: Any, input: int | str = 0, *, tol: float = DEFAUL
     >>> bool(np.allclose(r.y, 1 - np.exp(-r.t), atol=1e-12))
     True
     """
-    sys = as_delay_lti(sys)
+    sys = lower_distributed(as_delay_lti(sys))
     grid, dt = _time_grid(t)
     j = _input_index(sys, input)
     u = np.zeros((sys.ninputs, grid.size))
@@ -365,7 +367,7 @@ def impulse_response(sys: Any, t: Any, input: int | str = 0, *, tol: float = DEF
         If the impulse reaches an output or a delay input directly (``D11`` or ``D21`` column
         non-zero): the response would contain Dirac impulses.
     """
-    sys = as_delay_lti(sys)
+    sys = lower_distributed(as_delay_lti(sys))
     grid, dt = _time_grid(t)
     j = _input_index(sys, input)
     if np.any(sys.D11[:, j] != 0) or np.any(sys.D21[:, j] != 0):
