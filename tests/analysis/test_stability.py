@@ -127,7 +127,7 @@ def test_verdict_is_invariant_under_state_transformations(seed):
     Ti = np.linalg.inv(T)
     moved = sp.DelayLTI(A=T @ loop.A @ Ti, B1=T @ loop.B1, B2=T @ loop.B2, C1=loop.C1 @ Ti,
                         C2=loop.C2 @ Ti, D11=loop.D11, D12=loop.D12, D21=loop.D21, D22=loop.D22,
-                        tau=loop.tau)
+                        tau=loop.tau, distributed=loop.distributed)
     a, b = stability_report(loop), stability_report(moved)
     assert (a.stable, a.rhp_roots, len(a.hidden_axis_roots)) == (
         b.stable, b.rhp_roots, len(b.hidden_axis_roots))

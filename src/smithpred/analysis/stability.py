@@ -18,9 +18,10 @@ of the transfer matrix makes the system not stable (marginal); a root that no in
 transfer function sees is a *hidden mode* of the realisation and is not counted. The typical
 hidden mode is the root at ``s = 0`` that the FIR block ``(1/s)(1 − e^(−T̂d s))`` of the Smith
 predictor acquires when realised as an integrator and a delay (``docs/math/smith-predictor.md``):
-the loop as implemented with a true FIR (a window sum) does not have it. A system with
-distributed delays (moving integrals) is analysed in that lowered realisation
-(:func:`smithpred.lti.lower_distributed`): each window contributes this hidden root at 0.
+the loop as implemented with a true FIR (a window sum) does not have it, and neither does the
+loop built with the exact window :func:`smithpred.lti.moving_integral` (a distributed channel,
+``Δ_i = M_τ(s)``, entire with ``M_τ(0) = τ``): its ``χ`` is analysed directly, and the lowered
+realisation's ``χ`` is ``s`` times it.
 A root is a pole when ``‖G(s0 + δ)‖`` grows by more than a factor of 3 as ``δ`` shrinks from
 ``10^-3`` to ``10^-4`` (times ``1 + |s0|``): a pole of order m grows by ``10^m``, a removable
 point not at all.
@@ -36,7 +37,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import IllConditionedError
-from ..lti import DelayLTI, as_delay_lti, lower_distributed
+from ..lti import DelayLTI, as_delay_lti
 from .charfun import characteristic_phase, check_retarded, tail_argument
 from .contour import circle_path, sample_path, upper_path, winding_increments
 
@@ -125,7 +126,7 @@ def stability_report(system: Any, radius: float | None = None) -> StabilityRepor
     UnsupportedOperationError
         For a neutral realisation (a delay loop without dynamics).
     """
-    sys = lower_distributed(as_delay_lti(system))
+    sys = as_delay_lti(system)
     check_retarded(sys)
     if radius is not None:
         return _report(sys, float(radius))
