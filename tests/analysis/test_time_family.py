@@ -33,9 +33,11 @@ def test_members_match_step_response_of_their_loop(cv_233, family, responses, in
     for i in (0, 3, 4):
         ref = sp.step_response(sp.velocity_loop(family.member(i), cv_233, H), T, input=input_name)
         assert fam.internal_steps[i] == ref.internal_step
-        for k in range(2):  # 1e-12 of each output's peak (realisations differ only by rounding)
+        # 1e-11 of each output's peak: the realisations differ only by rounding (and by where
+        # the lowered window integrator sits in the state vector)
+        for k in range(2):
             scale = max(1.0, float(np.max(np.abs(ref.y[k]))))
-            np.testing.assert_allclose(fam.y[i, k], ref.y[k], rtol=0, atol=1e-12 * scale)
+            np.testing.assert_allclose(fam.y[i, k], ref.y[k], rtol=0, atol=1e-11 * scale)
 
 
 def test_arms_rigid_plant_and_executor_give_identical_results(cv_233, family, responses):
