@@ -11,6 +11,7 @@ from scipy.special import lambertw
 
 import smithpred as sp
 from smithpred.analysis import stability_report
+from smithpred.analysis.charfun import characteristic_matrix, check_retarded
 from smithpred.errors import UnsupportedOperationError
 from smithpred.simulate import step_response
 
@@ -131,3 +132,30 @@ def test_verdict_is_invariant_under_state_transformations(seed):
     a, b = stability_report(loop), stability_report(moved)
     assert (a.stable, a.rhp_roots, len(a.hidden_axis_roots)) == (
         b.stable, b.rhp_roots, len(b.hidden_axis_roots))
+
+
+@pytest.mark.parametrize(("K", "Td"), [(20.0, 0.2), (40.0, 0.3), (10.0, 0.05)])
+def test_exact_window_has_no_hidden_root_and_the_same_verdict(K, Td):
+    # the 2.3.1 loop with the exact moving integral (a distributed channel) against the same
+    # loop from the blocks (1/s)(1 − e^(−0.2 s)): same verdict and right-half-plane count, and
+    # no root at 0 to set apart; χ of the lowered realisation is s·χ
+    P, Cv_blocks = block_smith_loop_gain(K=K, Td=Td)
+    exact = sp.feedback(P * sp.SmithPredictor(sp.design.constant_rejection(1.0, 0.2), 20.0).Cv)
+    blocks = sp.feedback(P * Cv_blocks)
+    a, b = stability_report(exact), stability_report(blocks)
+    assert (a.stable, a.rhp_roots, a.axis_poles) == (b.stable, b.rhp_roots, b.axis_poles)
+    assert a.hidden_axis_roots == () and b.hidden_axis_roots == (0j,)
+    s = np.array([0.3 + 0.7j, 2j, -0.5 + 3j])
+    chi = np.linalg.det(characteristic_matrix(exact, s))
+    chi_low = np.linalg.det(characteristic_matrix(sp.lti.lower_distributed(exact), s))
+    np.testing.assert_allclose(chi_low, s * chi, rtol=1e-10)
+    assert abs(np.linalg.det(characteristic_matrix(exact, np.zeros(1)))[0]) > 1e-3
+
+
+def test_feedthrough_cycle_through_a_window_is_not_neutral():
+    # C0 with a feedthrough around M gives a D22 self-loop on the distributed channel: M → 0 at
+    # infinity, so the realisation is retarded; the same cycle through a point delay is neutral
+    C0 = sp.tf([2.2, 1.0], [1.0, -0.2])
+    check_retarded(sp.feedback(C0, sp.moving_integral(0.2)))
+    with pytest.raises(UnsupportedOperationError, match="neutral"):
+        check_retarded(sp.feedback(C0, sp.delay(0.2)))
