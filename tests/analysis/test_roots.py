@@ -99,3 +99,12 @@ def test_bad_arguments():
         sp.rightmost_roots(integrator_delay(1.0, 1.0), n=0)
     with pytest.raises(sp.errors.InvalidParameterError):
         sp.rightmost_roots(integrator_delay(1.0, 1.0), degree=2)
+
+
+def test_exact_window_roots_have_no_hidden_zero():
+    # the 2.3.1 loop with the exact moving integral: roots {-1, -1} only, even with keep_hidden
+    # (the lowered window's root at 0 is known, not a root of the system)
+    P, _ = block_smith_loop_gain()
+    loop = sp.feedback(P * sp.SmithPredictor(sp.design.constant_rejection(1.0, 0.2), 20.0).Cv)
+    np.testing.assert_allclose(sp.rightmost_roots(loop, n=4, keep_hidden=True), [-1.0, -1.0],
+                               atol=1e-6)

@@ -123,7 +123,10 @@ def rightmost_roots(closed_loop: Any, n: int = 6, degree: int = 48,
         equal the number found there); the degree is doubled, up to twice, if it is not.
     keep_hidden : bool
         Keep characteristic roots of the realisation that are not poles of the transfer
-        matrix (hidden modes); by default they are dropped.
+        matrix (hidden modes); by default they are dropped. Distributed delays (moving
+        integrals) are found in their lowered realisation
+        (:func:`smithpred.lti.lower_distributed`), whose root at 0 per window is known and never
+        reported.
     limits : smithpred.Limits, optional
         Bounds the memory of the discretisation (its size grows with ``degree``).
 
@@ -148,7 +151,9 @@ def rightmost_roots(closed_loop: Any, n: int = 6, degree: int = 48,
     """
     n = integer("n", n, minimum=1)
     degree = integer("degree", degree, minimum=4)
-    sys = lower_distributed(as_delay_lti(closed_loop))
+    given = as_delay_lti(closed_loop)
+    known = sum(given.distributed)  # roots at 0 of the lowered windows: not the system's
+    sys = lower_distributed(given)
     size = sys.nstates + sys.ndelays * 4 * degree  # the degree may be doubled twice
     check_memory("degree", degree, 32.0 * size * size, limits, "lower the degree")
     form = retarded_form(sys)
@@ -158,15 +163,21 @@ def rightmost_roots(closed_loop: Any, n: int = 6, degree: int = 48,
         eig = np.linalg.eigvals(form.A)
         roots = np.array([z for z in eig if keep_hidden or is_pole(sys, complex(z))],
                          dtype=complex)
-        return _sorted(roots)[:n]
+        return _sorted(_without_zeros(roots, known))[:n]
     deg = int(degree)
     for _ in range(3):
         visible, hidden = _refined_roots(sys, form, np.linalg.eigvals(_generator(sys, deg)), n)
         if _complete(sys, visible, hidden, n):
             break
         deg *= 2
-    roots = np.concatenate([visible, hidden]) if keep_hidden else visible
+    roots = np.concatenate([visible, _without_zeros(hidden, known)]) if keep_hidden else visible
     return _sorted(roots)[:n]
+
+
+def _without_zeros(roots: np.ndarray, count: int) -> np.ndarray:
+    """``roots`` less ``count`` roots at 0 (the lowered windows' integrators, known a priori)."""
+    drop = np.flatnonzero(np.abs(roots) < 1e-6)[:count]
+    return np.delete(roots, drop)
 
 
 def _sorted(roots: np.ndarray) -> np.ndarray:
