@@ -34,7 +34,8 @@ def moving_integral(T: float) -> DelayLTI:
     >>> M = sp.moving_integral(0.2)
     >>> M.distributed, M.nstates
     ((True,), 0)
-    >>> bool(abs(M.evaluate(1e-8j) - 0.2) < 1e-15)
+    >>> s = 1e-8j                       # M(s) = T − T² s/2 + O(s²) near 0
+    >>> bool(abs(M.evaluate(s) - (0.2 - 0.02 * s)) < 1e-17)
     True
     >>> bool(abs(M.evaluate(3j) - (1 - np.exp(-0.6j)) / 3j) < 1e-15)
     True

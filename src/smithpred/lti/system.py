@@ -84,7 +84,7 @@ def moving_integral_response(s: np.ndarray, tau: np.ndarray) -> np.ndarray:
     --------
     >>> import numpy as np
     >>> m = moving_integral_response(np.array([1e-9j, 2.0j]), np.array([0.2]))
-    >>> bool(abs(m[0] - 0.2) < 1e-12), bool(abs(m[1] - (1 - np.exp(-0.4j)) / 2j) < 1e-15)
+    >>> bool(abs(m[0] - (0.2 - 0.02e-9j)) < 1e-17), bool(abs(m[1] + np.expm1(-0.4j) / 2j) < 1e-16)
     (True, True)
     """
     s, tau = np.broadcast_arrays(np.asarray(s, dtype=complex), np.asarray(tau, dtype=float))
