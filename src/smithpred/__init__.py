@@ -30,6 +30,7 @@ from .lti import (
     gain,
     hstack,
     invert,
+    moving_integral,
     parallel,
     series,
     ss,
@@ -96,3 +97,4 @@ __all__ += ["digital", "DiscreteController", "SampledLoop", "discretise", "sampl
 __all__ += ["FrequencyResponseData", "Identification", "Multisine", "frequency_response_from_data",
             "identify_frequency_response", "identify_time_response", "multisine"]
 __all__ += ["TuneResult", "tune"]
+__all__ += ["moving_integral"]

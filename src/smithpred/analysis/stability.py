@@ -18,9 +18,13 @@ of the transfer matrix makes the system not stable (marginal); a root that no in
 transfer function sees is a *hidden mode* of the realisation and is not counted. The typical
 hidden mode is the root at ``s = 0`` that the FIR block ``(1/s)(1 − e^(−T̂d s))`` of the Smith
 predictor acquires when realised as an integrator and a delay (``docs/math/smith-predictor.md``):
-the loop as implemented with a true FIR (a window sum) does not have it. A root is a pole when
-``‖G(s0 + δ)‖`` grows by more than a factor of 3 as ``δ`` shrinks from ``10^-3`` to ``10^-4``
-(times ``1 + |s0|``): a pole of order m grows by ``10^m``, a removable point not at all.
+the loop as implemented with a true FIR (a window sum) does not have it, and neither does the
+loop built with the exact window :func:`smithpred.lti.moving_integral` (a distributed channel,
+``Δ_i = M_τ(s)``, entire with ``M_τ(0) = τ``): its ``χ`` is analysed directly, and the lowered
+realisation's ``χ`` is ``s`` times it.
+A root is a pole when ``‖G(s0 + δ)‖`` grows by more than a factor of 3 as ``δ`` shrinks from
+``10^-3`` to ``10^-4`` (times ``1 + |s0|``): a pole of order m grows by ``10^m``, a removable
+point not at all.
 Roots in the open right half plane are always counted (a hidden unstable mode is an internal
 instability of the realisation).
 """

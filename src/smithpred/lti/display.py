@@ -142,6 +142,14 @@ def _delay(tau: float, latex: bool) -> str:
     return f"e^{{-{_num(tau)} s}}" if latex else f"e^(-{_num(tau)}s)"
 
 
+def _element(sys: DelayLTI, i: int, latex: bool) -> str:
+    """Channel ``i``'s Δ: ``e^(-τs)``, or the moving integral ``(1 - e^(-τs))/s``."""
+    e = _delay(float(sys.tau[i]), latex)
+    if not sys.distributed[i]:
+        return e
+    return f"\\frac{{1 - {e}}}{{s}}" if latex else f"(1 - {e})/s"
+
+
 def _siso_parts(sys: DelayLTI):
     """``(P11, M, P22)`` as (num, den) pairs for a SISO system with one delay."""
     from .algebra import parallel, series
@@ -190,7 +198,7 @@ def _closed_form(sys: DelayLTI, latex: bool) -> str:
     if sys.is_rational:
         return _fraction(*_polynomials(sys), latex)
     p11, m, p22 = _siso_parts(sys)
-    delay = _delay(float(sys.tau[0]), latex)
+    delay = _element(sys, 0, latex)
     terms = [] if _is_zero(p11[0]) else [_signed(p11, "", latex)]
     if not _is_zero(m[0]):
         terms.append(_signed(m, delay, latex))
@@ -207,6 +215,9 @@ def _header(sys: DelayLTI) -> str:
     kind = "SISO" if sys.is_siso else f"{sys.noutputs}x{sys.ninputs}"
     states = f"{sys.nstates} state{'s' if sys.nstates != 1 else ''}"
     delays = "no delays" if sys.is_rational else f"delays {list(sys.delays)} s"
+    if sys.has_distributed:
+        windows = [t for t, d in zip(sys.delays, sys.distributed, strict=True) if d]
+        delays += f" (moving integrals: {windows})"
     return f"{kind}, {states}, {delays}"
 
 
@@ -234,12 +245,12 @@ def system_str(sys: DelayLTI) -> str:
     if formula is not None and len(formula) <= _MAX_STR:
         lines.append(f"  G(s) = {formula}")
     elif formula is not None:
-        tau = _delay(float(sys.tau[0]), False)
+        tau = _element(sys, 0, False)
         lines.append(f"  G(s) = (P11 + M·{tau}) / (1 - P22·{tau}), M = P12·P21 - P11·P22, with "
                      "rational factors too long to print (see .rational_part())")
     elif sys.ndelays:
         lines.append("  G = P11 + P12·Δ·(I - P22·Δ)^-1·P21, Δ = diag("
-                     + ", ".join(_delay(t, False) for t in sys.delays) + ")")
+                     + ", ".join(_element(sys, i, False) for i in range(sys.ndelays)) + ")")
     return "\n".join(lines)
 
 
