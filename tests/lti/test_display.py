@@ -40,7 +40,8 @@ def test_mimo_prints_sizes_names_and_delays():
     loop = sp.velocity_loop(G, sp.SmithPredictor(d, 20.0))
     text = repr(loop)
     assert text.startswith("DelayLTI(2x2, ") and "inputs r, d, outputs y, u" in text
-    assert text == "DelayLTI(2x2, 3 states, delays [0.2, 0.2] s, inputs r, d, outputs y, u)"
+    assert text == ("DelayLTI(2x2, 2 states, delays [0.2, 0.2] s (moving integrals: [0.2]), "
+                    "inputs r, d, outputs y, u)")
     assert loop._repr_latex_() is None
     assert "Δ = diag(e^(-0.2s)" in str(loop)
 

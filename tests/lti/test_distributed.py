@@ -36,7 +36,7 @@ def test_element_and_validation():
     M = sp.moving_integral(0.3)
     assert (M.nstates, M.ndelays, M.distributed, M.has_distributed) == (0, 1, (True,), True)
     assert M.evaluate(0.0) == pytest.approx(0.3, rel=1e-15)
-    assert "distributed=[True]" in repr(M)
+    assert repr(M) == "DelayLTI((1 - e^(-0.3s))/s)"
     assert sp.moving_integral(0.0).evaluate(2j) == 0
     assert sp.delay(0.3).distributed == (False,)
     with pytest.raises(InvalidParameterError, match="T"):

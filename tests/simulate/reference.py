@@ -19,6 +19,8 @@ from bisect import bisect_right
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from smithpred.lti import lower_distributed
+
 
 class _History:
     """``(C2 x(t))_i`` for every input column on one interval (projected dense output).
@@ -63,7 +65,8 @@ class MethodOfSteps:
 
     def __init__(self, sys, u0, t_end: float, base: float, rtol: float = 1e-10,
                  atol: float = 1e-12):
-        self.sys = sys
+        # moving integrals as an integrator and a point delay: exact from rest
+        self.sys = sys = lower_distributed(sys)
         u0 = np.asarray(u0, dtype=float)
         self.u0 = u0.reshape(sys.ninputs, -1)
         self.ncol = ncol = self.u0.shape[1]

@@ -359,6 +359,8 @@ class DelayLTI:
         eig = self._eigenvalues
         near = near_eigenvalues(eig, pts)
         out = np.empty((pts.size, self.noutputs, self.ninputs), dtype=complex)
+        if self.ndelays and np.any(~near):
+            near[~near] = self._closure_singular(pts[~near])
         try:
             out[~near] = self._evaluate_direct(pts[~near])
         except np.linalg.LinAlgError:  # a characteristic root of the delay closure at a point
@@ -370,6 +372,20 @@ class DelayLTI:
         for i in np.flatnonzero(near):
             out[i] = limit_values(self, eig, complex(pts[i]))
         return out
+
+    def _closure_singular(self, pts: np.ndarray) -> np.ndarray:
+        """True where ``I − P22(s) Δ(s)`` is singular to working precision: a characteristic root
+        of the delay closure (e.g. a window's pole at 0 inside a loop), taken as a limit."""
+        n, nw = self.nstates, self.ndelays
+        p22 = np.broadcast_to(self.D22.astype(complex), (pts.size, nw, nw)).copy()
+        if n:
+            m = pts[:, None, None] * np.eye(n) - self.A
+            p22 += self.C2 @ np.linalg.solve(m, np.broadcast_to(self.B2, (pts.size, n, nw)))
+        loop = p22 * self.delta(pts)[:, None, :]
+        with np.errstate(all="ignore"):
+            smallest = np.linalg.svd(np.eye(nw) - loop, compute_uv=False)[:, -1]
+            scale = 1.0 + np.linalg.norm(loop, ord=2, axis=(1, 2))
+            return ~(smallest > 1e-13 * scale)
 
     def _evaluate_direct(self, pts: np.ndarray) -> np.ndarray:
         """The LFT formula at points that are not poles of the rational part."""
