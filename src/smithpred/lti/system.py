@@ -359,8 +359,6 @@ class DelayLTI:
         eig = self._eigenvalues
         near = near_eigenvalues(eig, pts)
         out = np.empty((pts.size, self.noutputs, self.ninputs), dtype=complex)
-        if self.ndelays and np.any(~near):
-            near[~near] = self._closure_singular(pts[~near])
         try:
             out[~near] = self._evaluate_direct(pts[~near])
         except np.linalg.LinAlgError:  # a characteristic root of the delay closure at a point
@@ -375,7 +373,7 @@ class DelayLTI:
 
     def _closure_singular(self, pts: np.ndarray) -> np.ndarray:
         """True where ``I − P22(s) Δ(s)`` is singular to working precision: a characteristic root
-        of the delay closure (e.g. a window's pole at 0 inside a loop), taken as a limit."""
+        of the delay closure (e.g. a window's pole at 0 inside a loop)."""
         n, nw = self.nstates, self.ndelays
         p22 = np.broadcast_to(self.D22.astype(complex), (pts.size, nw, nw)).copy()
         if n:
@@ -386,6 +384,11 @@ class DelayLTI:
             smallest = np.linalg.svd(np.eye(nw) - loop, compute_uv=False)[:, -1]
             scale = 1.0 + np.linalg.norm(loop, ord=2, axis=(1, 2))
             return ~(smallest > 1e-13 * scale)
+
+    def _closure_singular_at_zero(self) -> bool:
+        if np.any(np.abs(self._eigenvalues) <= 1e-12):  # s = 0 is a pole of the rational part
+            return False
+        return bool(self._closure_singular(np.zeros(1))[0])
 
     def _evaluate_direct(self, pts: np.ndarray) -> np.ndarray:
         """The LFT formula at points that are not poles of the rational part."""
@@ -433,6 +436,16 @@ class DelayLTI:
         (inf, 1.0)
         """
         g = self.evaluate(0.0)
+        if self.ndelays and np.all(np.isfinite(g)) and self._closure_singular_at_zero():
+            # a root of the delay closure at 0 (e.g. the internal-model pole of Cv built with
+            # the exact moving integral): the limit, as at a pole of the rational part
+            from .evaluation import limit_values
+
+            try:
+                g = limit_values(self, self._eigenvalues, 0j)
+            except np.linalg.LinAlgError:
+                pass
+            g = g[0, 0] if self.is_siso and np.ndim(g) == 2 else g
         return float(np.real(g)) if self.is_siso else np.real(g)
 
     def poles(self) -> np.ndarray:
