@@ -31,7 +31,7 @@ FIGURE_DPI = 200
 
 __all__ = [
     "EXIT_UNSTABLE", "FIGURE_DPI", "add_file_argument", "all_finite", "check_out", "complex_json",
-    "finite_json", "load_setup", "number_json", "poly_str", "prepare_out", "print_json",
+    "finite_json", "load_setup", "number_json", "poly_str", "print_json",
     "roots_str", "staged_out", "tf_json", "tf_polys", "unstable_message",
 ]
 
@@ -50,12 +50,6 @@ def load_setup(args: argparse.Namespace) -> ArmSetup:
 
 def print_json(data: Any) -> None:
     print(json.dumps(finite_json(data), indent=2, sort_keys=False, allow_nan=False))
-
-
-def prepare_out(path: Path) -> Path:
-    """Create the output directory (called only after everything has been computed)."""
-    path.mkdir(parents=True, exist_ok=True)
-    return path
 
 
 #: Exit code of ``simulate``/``analyze`` when the closed loop is unstable (exact verdict).

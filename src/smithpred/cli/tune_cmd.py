@@ -18,11 +18,12 @@ from typing import Any
 
 import numpy as np
 
+from ..config.analysis_report import _family_members
 from ..config.parse import parse_config
 from ..config.reader import ConfigError, Issue
 from ..config.schema import DESIGN_PARAMETERS
 from ..config.tune import tuned_design_text
-from .armfile import add_file_argument, check_out, load_setup, number_json, prepare_out
+from .armfile import add_file_argument, check_out, load_setup, number_json, staged_out
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -36,22 +37,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", type=Path, required=True, help="output directory")
     p.add_argument("--json", action="store_true", help="print machine-readable JSON instead")
     p.set_defaults(func=run)
-
-
-def _family(setup: Any, name: str | None):
-    from .. import analysis as an
-
-    if name is None:
-        return None
-    cfg = setup.config
-    values = set(cfg.uncertainty.relative.values())
-    rel = values.pop() if len(values) == 1 else dict(cfg.uncertainty.relative)
-    if name == "one_at_a_time":
-        return an.one_at_a_time(setup.model, rel=rel)
-    if name == "corners":
-        return an.corners(setup.model, rel=rel)
-    return an.monte_carlo(setup.model, rel=rel, n=cfg.analysis.monte_carlo_n,
-                          seed=cfg.analysis.monte_carlo_seed)
 
 
 class _Bar:
@@ -184,9 +169,10 @@ def run(args: argparse.Namespace) -> int:
         fixed.setdefault("sinusoids", [(s.omega, s.multiplicity) for s in cfg.design.sinusoids])
     c = cfg.controller
     try:
+        family = None if spec.family is None else _family_members(setup, spec.family, None)
         result = sp.tune(setup.model, kind, fixed=fixed, bounds=dict(spec.bounds),
                          objective=spec.objective, constraints=dict(spec.constraints),
-                         family=_family(setup, spec.family), K_hat=c.K_hat, Td_hat=c.Td_hat,
+                         family=family, K_hat=c.K_hat, Td_hat=c.Td_hat,
                          eps=c.eps, seed=spec.seed, maxiter=spec.maxiter, popsize=spec.popsize,
                          progress=_Bar())
     except sp.errors.SmithPredError as exc:
@@ -196,10 +182,11 @@ def run(args: argparse.Namespace) -> int:
                               result.omega_h if spec.objective == "setpoint_settling" else None)
     parse_config(tuned, "tuned.toml")  # the written file must be a valid arm file
     rep = report(setup, result, kind)
-    out = prepare_out(args.out)
-    (out / "tuned.toml").write_text(tuned, encoding="utf-8")
-    (out / "tune.json").write_text(json.dumps(rep, indent=2) + "\n", encoding="utf-8")
-    _figures(out, setup, result, spec)
+    out = args.out
+    with staged_out(out) as tmp:
+        (tmp / "tuned.toml").write_text(tuned, encoding="utf-8")
+        (tmp / "tune.json").write_text(json.dumps(rep, indent=2) + "\n", encoding="utf-8")
+        _figures(tmp, setup, result, spec)
     if args.json:
         print(json.dumps(rep, indent=2))
         return 0
