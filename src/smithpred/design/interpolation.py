@@ -206,6 +206,30 @@ def _equilibrated(M: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return S, rows, cols
 
 
+def condition_matrix(a: float, Td_hat: float, D: np.ndarray,
+                     conditions: tuple[InterpolationCondition, ...], ncoef: int,
+                     pade_order: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """``M n = rhs``: the interpolation conditions on Ψ as real equations on the ``ncoef``
+    ascending coefficients ``n`` of N (one row per real equation; Taylor expansion of Ψ at each
+    condition's point, e^(−T̂d s) replaced by its Padé approximant when ``pade_order`` is given).
+    """
+    rows, rhs = [], []
+    for s0, orders in _by_point(conditions).items():
+        K = max(orders)
+        tE = _taylor_delay(Td_hat, s0, K, pade_order)
+        ts = _taylor(np.array([1.0, 0.0]), s0, K)
+        tA = _mul(_mul(_taylor(np.array([1.0, a]), s0, K), ts + a * (_one(K) - tE), K),
+                  _taylor(D, s0, K), K)
+        tsE = _mul(ts, tE, K)
+        # column j: coefficient of s^j in N
+        cols = [_mul(tsE, _taylor(np.r_[1.0, np.zeros(j)], s0, K), K) for j in range(ncoef)]
+        for k in orders:
+            for part in ((np.real, np.imag) if s0 != 0 else (np.real,)):
+                rows.append([part(c[k]) for c in cols])
+                rhs.append(part(tA[k]))
+    return np.array(rows, dtype=float).reshape(-1, ncoef), np.array(rhs, dtype=float)
+
+
 def solve_numerator(
     a: float, Td_hat: float, D: np.ndarray, conditions: tuple[InterpolationCondition, ...],
     pade_order: int | None = None,
@@ -248,24 +272,7 @@ def solve_numerator(
                                     "r - 1) for these conditions")
     if r == 0:
         return np.zeros(1), 1.0
-    M = np.zeros((r, r))
-    rhs = np.zeros(r)
-    row = 0
-    for s0, orders in _by_point(conditions).items():
-        K = max(orders)
-        tE = _taylor_delay(Td_hat, s0, K, pade_order)
-        ts = _taylor(np.array([1.0, 0.0]), s0, K)
-        tA = _mul(_mul(_taylor(np.array([1.0, a]), s0, K), ts + a * (_one(K) - tE), K),
-                  _taylor(D, s0, K), K)
-        tsE = _mul(ts, tE, K)
-        # column j: coefficient of s^j in N (ascending here, reversed at the end)
-        cols = [_mul(tsE, _taylor(np.r_[1.0, np.zeros(j)], s0, K), K) for j in range(r)]
-        for k in orders:
-            parts = (np.real, np.imag) if s0 != 0 else (np.real,)
-            for part in parts:
-                M[row] = [part(c[k]) for c in cols]
-                rhs[row] = part(tA[k])
-                row += 1
+    M, rhs = condition_matrix(a, Td_hat, D, conditions, r, pade_order)
     S, rs, cs = _equilibrated(M)
     cond = float(np.linalg.cond(S))
     if not np.isfinite(cond) or cond > COND_LIMIT:

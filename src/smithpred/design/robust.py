@@ -40,14 +40,10 @@ from ..errors import IllConditionedError, InvalidParameterError, UnsupportedOper
 from ..lti import as_delay_lti
 from .interpolation import (
     RESIDUAL_LIMIT,
-    _by_point,
-    _mul,
-    _one,
-    _taylor,
-    _taylor_exp,
     interpolation_conditions,
     number_of_equations,
 )
+from .interpolation import condition_matrix as _condition_matrix
 from .velocity import VelocityDesign, _check_sinusoids, _check_td, _check_type, _real_zeros
 from .youla import c0_from_q, check_a
 
@@ -55,26 +51,6 @@ __all__ = ["robust_internal_model_design"]
 
 #: The solver's frequency grid (rad/s); the verification grid is 20 times finer.
 SOLVER_GRID = np.geomspace(1e-3, 1e4, 600)
-
-
-def _condition_matrix(a: float, Td_hat: float, D: np.ndarray, conditions, ncoef: int
-                      ) -> tuple[np.ndarray, np.ndarray]:
-    """``M n = rhs``: the interpolation conditions as real equations on N's ascending
-    coefficients (the same Taylor expansion of Ψ as :func:`.interpolation.solve_numerator`)."""
-    rows, rhs = [], []
-    for s0, orders in _by_point(conditions).items():
-        K = max(orders)
-        tE = _taylor_exp(Td_hat, s0, K)
-        ts = _taylor(np.array([1.0, 0.0]), s0, K)
-        tA = _mul(_mul(_taylor(np.array([1.0, a]), s0, K), ts + a * (_one(K) - tE), K),
-                  _taylor(D, s0, K), K)
-        tsE = _mul(ts, tE, K)
-        cols = [_mul(tsE, _taylor(np.r_[1.0, np.zeros(j)], s0, K), K) for j in range(ncoef)]
-        for k in orders:
-            for part in ((np.real, np.imag) if s0 != 0 else (np.real,)):
-                rows.append([part(c[k]) for c in cols])
-                rhs.append(part(tA[k]))
-    return np.array(rows, dtype=float).reshape(-1, ncoef), np.array(rhs, dtype=float)
 
 
 def _weight_response(name: str, weight: Any, w: np.ndarray) -> np.ndarray:
