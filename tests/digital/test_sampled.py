@@ -32,6 +32,28 @@ def test_vector_margin_within_5_percent_of_the_continuous_one(thesis, loop_1ms):
     assert np.min(np.abs(1 + loop_1ms.loop_gain_response(w))) >= m.vector_margin - 1e-9
 
 
+@pytest.mark.parametrize("Ts", [0.015, 0.016])
+def test_margins_reach_the_nyquist_edge(thesis, Ts):
+    """At 15 ms the loop gain is real and negative at z = −1 (ω = π/Ts) and nearest to −1
+    there: the VM and the upper gain margin sit at the edge (a dense grid is the reference)."""
+    loop = sp.sampled_loop(thesis["arm"], sp.discretise(thesis["cv"], Ts, H=thesis["H"]))
+    m = loop.margins()
+    nyq = np.pi / Ts
+    w = np.linspace(1e-3, nyq, 200_001)
+    g = loop.loop_gain_response(w)
+    edge = loop.loop_gain_response(np.array([nyq]))[0]
+    assert abs(edge.imag) < 1e-12 and edge.real < 0
+    assert abs(m.vector_margin - np.min(np.abs(1 + g))) < 1e-9
+    factors = [p.gain_factor for p in m.phase_crossovers]
+    assert any(abs(f - 1 / abs(edge.real)) < 1e-12 for f in factors)
+    above = 1 / np.abs(g.real[(g.real < -1e-3) & (np.abs(g.imag) < 1e-3 * np.abs(g))])
+    assert m.gain_margin_upper == pytest.approx(min(above[above > 1]), rel=1e-3)
+    if Ts == 0.015:
+        assert m.vector_margin_frequency == nyq
+        assert m.gain_margin_upper_frequency == nyq
+        assert m.vector_margin == pytest.approx(1 + edge.real, abs=1e-12)   # 0.543
+
+
 def test_sinusoidal_load_is_rejected_exactly_at_the_samples(loop_1ms):
     t = np.arange(0, 50_001) * 1e-3
     y = loop_1ms.simulate(t, d=lambda x: np.sin(1.5 * x)).output("y")

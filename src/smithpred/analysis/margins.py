@@ -199,7 +199,8 @@ def margins(G: Any, omega_min: float | None = None, omega_max: float | None = No
     return margins_of_response(sys.frequency_response, w, stable=is_stable(feedback(sys)))
 
 
-def margins_of_response(response, w: np.ndarray, *, stable: bool) -> Margins:
+def margins_of_response(response, w: np.ndarray, *, stable: bool,
+                        real_at_end: bool = False) -> Margins:
     """The margins of a loop gain given by its frequency response (the machinery of
     :func:`margins`, for loop gains that are not DelayLTIs, e.g. a sampled-data loop).
 
@@ -211,9 +212,15 @@ def margins_of_response(response, w: np.ndarray, *, stable: bool) -> Margins:
         Increasing grid fine enough to bracket every crossover.
     stable : bool
         The loop's exact stability verdict (reported as ``Margins.stable``).
+    real_at_end : bool
+        The loop gain is real at ``w[-1]`` (the Nyquist frequency ``π/Ts`` of a sampled loop,
+        ``z = −1``): a negative value there is a phase crossover, where the phase reaches
+        −180° without the imaginary part changing sign (it touches zero at the end).
     """
     w = np.asarray(w, float)
     g = response(w)
+    if real_at_end:
+        g[-1] = complex(g[-1].real, 0.0)
     with np.errstate(divide="ignore"):
         logmag = np.log(np.abs(g))
     i = _brackets(logmag)
@@ -222,9 +229,13 @@ def margins_of_response(response, w: np.ndarray, *, stable: bool) -> Margins:
     crossings = [GainCrossover(float(x), math.degrees(p), float(np.mod(p, 2 * np.pi) / x))
                  for x, p in zip(wc, pm, strict=True)]
     i = _brackets(g.imag)
+    if real_at_end:
+        i = i[i + 1 < w.size - 1]   # the end point is added below, not found by a bracket
     i = i[(g.real[i] < 0) | (g.real[i + 1] < 0)]
     wp = _illinois(lambda x: response(x).imag, w[i], w[i + 1])
     values = response(wp) if wp.size else np.zeros(0, dtype=complex)
+    if real_at_end and g.real[-1] < 0:
+        wp, values = np.append(wp, w[-1]), np.append(values, g[-1])
     keep = (values.real < 0) & (np.abs(values.imag) <= 1e-6 * np.abs(values))
     phase = [PhaseCrossover(float(x), float(1.0 / abs(v)))
              for x, v in zip(wp[keep], values[keep], strict=True)]

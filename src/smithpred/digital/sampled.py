@@ -25,7 +25,10 @@ is continuous with its exact delay, ``y = P (u + d)`` with the load d at the pla
   ``L(e^(jωTs)) = P_d(e^(jωTs)) · C_fb(e^(jωTs))`` for ``0 < ω < π/Ts`` (P_d the sampled
   plant, C_fb = −∂u/∂y), with the definitions and the root refinement of
   :mod:`smithpred.analysis.margins` (:func:`~smithpred.analysis.margins.margins_of_response`) on
-  the continuous loop's adapted grid below the Nyquist frequency. The delay margin is
+  the continuous loop's adapted grid joined with one adapted to the sampled loop gain itself
+  (which folds near the Nyquist frequency), up to and including ``ω = π/Ts``: there
+  ``z = −1`` and the loop gain is real, so a negative value is a phase crossover (a gain margin)
+  and the vector margin may be reached at that end point. The delay margin is
   ``PM/ω_c`` of the sampled loop (an added delay that is a multiple of Ts acts exactly so).
 """
 
@@ -38,6 +41,7 @@ from typing import Any
 
 import numpy as np
 
+from ..analysis.contour import Piece, sample_path
 from ..analysis.loops import loop_gain
 from ..analysis.margins import Margins, margins_of_response
 from ..analysis.nyquist import loop_frequency_grid
@@ -197,9 +201,20 @@ class SampledLoop:
         c = self.controller
         nyq = math.pi / c.Ts
         G = loop_gain(self.plant, c.source)
-        w = loop_frequency_grid(G, None, nyq * (1 - 1e-9))
-        w = w[w < nyq * (1 - 1e-9)]
-        return margins_of_response(self.loop_gain_response, w, stable=self.is_stable)
+        below = loop_frequency_grid(G, None, nyq * (1 - 1e-9))
+        below = below[below < nyq * (1 - 1e-9)]
+
+        def func(s: np.ndarray) -> np.ndarray:
+            g = self.loop_gain_response(s.imag)
+            return np.vstack([g, 1.0 + g])
+
+        lo = float(below[0]) if below.size else nyq * 1e-6
+        edge = sample_path([Piece("axis", lo, nyq)], func,
+                           max_step=0.5 / float(np.sum(G.tau)) if G.ndelays else np.inf,
+                           max_passes=30).s.imag
+        w = np.union1d(below, edge[edge < nyq])
+        return margins_of_response(self.loop_gain_response, np.append(w, nyq),
+                                   stable=self.is_stable, real_at_end=True)
 
     def simulate(self, t: Any, r: Any = None, d: Any = None, *, tol: float = 1e-9
                  ) -> TimeResponse:
