@@ -108,3 +108,25 @@ def test_exact_window_roots_have_no_hidden_zero():
     loop = sp.feedback(P * sp.SmithPredictor(sp.design.constant_rejection(1.0, 0.2), 20.0).Cv)
     np.testing.assert_allclose(sp.rightmost_roots(loop, n=4, keep_hidden=True), [-1.0, -1.0],
                                atol=1e-6)
+
+
+@settings(max_examples=8, deadline=None)
+@given(margin=st.floats(min_value=-1e-4, max_value=1e-4).filter(lambda m: abs(m) > 1e-12))
+def test_root_near_zero_of_a_loop_with_a_window(margin):
+    """x' = −a x − ∫_{t−1}^t x: χ(s) = s + a + M_1(s), entire. With a = −1 + margin the root
+    near 0 is s ≈ −margin/(1 + M_1'(0)) = −2·margin — a true root the refinement must find
+    (the lowered window's own root at 0 used to swallow it), checked against mpmath."""
+    import mpmath as mp
+
+    a = -1.0 + margin
+    loop = sp.feedback(sp.tf([1], [1, 0]), a + sp.moving_integral(1.0))
+    roots = sp.rightmost_roots(loop, n=3)
+    with mp.workdps(40):
+        f = lambda s: s + mp.mpf(a) + (-mp.expm1(-s) / s if s != 0 else 1)  # noqa: E731
+        near = complex(mp.findroot(f, mp.mpf(-2 * margin)))
+        far = complex(mp.findroot(f, mp.mpf(-1.79)))
+    assert roots[0] == pytest.approx(near, rel=1e-6)
+    assert np.sign(roots[0].real) == -np.sign(margin)     # the verdict follows the true root
+    assert roots[1] == pytest.approx(far, rel=1e-12)
+    if abs(near) > 2e-6:   # the verdict's axis band is 1e-6 wide (roots inside are marginal)
+        assert sp.is_stable(loop) == (margin > 0)

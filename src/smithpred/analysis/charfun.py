@@ -31,6 +31,7 @@ __all__ = [
     "characteristic_matrix",
     "characteristic_phase",
     "check_retarded",
+    "newton_step",
     "retarded_form",
     "tail_argument",
 ]
@@ -70,6 +71,31 @@ def characteristic_matrix(sys: DelayLTI, s: np.ndarray) -> np.ndarray:
         m[:, n:, :n] = -sys.C2
         m[:, n:, n:] = np.eye(nw) - sys.D22[None, :, :] * delta[:, None, :]
     return m
+
+
+def newton_step(sys: DelayLTI, s: complex) -> complex:
+    """``χ(s)/χ'(s) = 1/tr(M(s)^(-1) M'(s))`` for the block matrix ``M`` of
+    :func:`characteristic_matrix`, ``M' = [[I, −B2 Δ'], [0, −D22 Δ']]``: a Newton step on the
+    characteristic function itself, distributed channels evaluated exactly (``M_τ'`` included),
+    so a loop with moving integrals has no root at 0 from its windows. NaN where ``χ'`` vanishes.
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        When ``M(s)`` is exactly singular (``s`` is a root).
+    """
+    m = characteristic_matrix(sys, np.array([s]))[0]
+    n, nw = sys.nstates, sys.ndelays
+    d = np.zeros_like(m)
+    d[:n, :n] = np.eye(n)
+    if nw:
+        dd = sys.delta_derivative(np.array([s]))[0]
+        d[:n, n:] = -sys.B2 * dd[None, :]
+        d[n:, n:] = -sys.D22 * dd[None, :]
+    trace = np.trace(np.linalg.solve(m, d))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        step = 1.0 / trace
+    return complex(step) if np.isfinite(step) else complex(np.nan)
 
 
 def characteristic_phase(sys: DelayLTI, s: np.ndarray) -> np.ndarray:

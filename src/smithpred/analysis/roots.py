@@ -5,9 +5,12 @@ Each delay of the LFT realisation is a transport equation: ``u_i(t, θ) = z_i(t 
 at ``θ = −τ_i`` as ``w_i``. Collocating every ``u_i`` at extremal Chebyshev nodes (a spectral
 discretisation of the infinitesimal generator, in the spirit of Breda, Maset and Vermiglio)
 gives a matrix of size ``n + n_w N`` whose rightmost eigenvalues approximate the rightmost
-characteristic roots with spectral accuracy. Each is refined by Newton's method on
-``det T(s) = det(sI − A − Σ A_k e^(−sθ_k))`` (the retarded form, :func:`.charfun.retarded_form`;
-step ``1/tr(T(s)^(-1) T'(s))``). Refined roots are grouped, their multiplicity taken from the
+characteristic roots with spectral accuracy. Each is refined by Newton's method on the
+characteristic function ``χ`` of the realisation as given (:func:`.charfun.newton_step`, step
+``1/tr(M(s)^(-1) M'(s))``), so moving integrals stay exact elements: a realisation with
+distributed channels is discretised through its lowered form (an integrator and a point delay
+per window, one extra root at 0 each), and those roots at 0, absent from ``χ``, are no attractor
+of the refinement. Refined roots are grouped, their multiplicity taken from the
 argument principle on a small circle, roots that are not poles of the transfer matrix (hidden
 modes of the realisation, ``docs/math/smith-predictor.md``) set apart, and the result checked by
 the argument principle on a line just left of the ``n``-th root.
@@ -23,7 +26,7 @@ from .._checks import integer, limits_of
 from ..errors import IllConditionedError
 from ..limits import Limits, check_memory
 from ..lti import DelayLTI, as_delay_lti, lower_distributed
-from .charfun import RetardedForm, characteristic_phase, retarded_form
+from .charfun import characteristic_phase, newton_step, retarded_form
 from .contour import Piece, sample_path, winding_increments
 from .stability import is_pole, stability_report
 
@@ -75,18 +78,16 @@ def _generator(sys: DelayLTI, degree: int) -> np.ndarray:
     return big
 
 
-def _newton(form: RetardedForm, s: complex, iterations: int = 60) -> complex | None:
-    """Newton on ``det T``, stopping at convergence or at the noise floor (steps that stop
-    shrinking); None unless the last step was below ``10^-6·(1 + |s|)`` (a double root
-    converges linearly and stalls near ``sqrt(eps)``)."""
+def _newton(sys: DelayLTI, s: complex, iterations: int = 60) -> complex | None:
+    """Newton on ``χ`` (:func:`.charfun.newton_step`), stopping at convergence or at the noise
+    floor (steps that stop shrinking); None unless the last step was below
+    ``10^-6·(1 + |s|)`` (a double root converges linearly and stalls near ``sqrt(eps)``)."""
     previous = np.inf
     for _ in range(iterations):
         try:
-            trace = np.trace(np.linalg.solve(form.matrix(s), form.derivative(s)))
+            step = newton_step(sys, s)
         except np.linalg.LinAlgError:
             return s
-        with np.errstate(divide="ignore", invalid="ignore"):
-            step = 1.0 / trace
         if not np.isfinite(step):
             return None
         if abs(step) > 2.0 * previous:
@@ -124,9 +125,11 @@ def rightmost_roots(closed_loop: Any, n: int = 6, degree: int = 48,
     keep_hidden : bool
         Keep characteristic roots of the realisation that are not poles of the transfer
         matrix (hidden modes); by default they are dropped. Distributed delays (moving
-        integrals) are found in their lowered realisation
-        (:func:`smithpred.lti.lower_distributed`), whose root at 0 per window is known and never
-        reported.
+        integrals) are exact elements throughout: only the starting points come from the
+        spectral discretisation of their lowered realisation
+        (:func:`smithpred.lti.lower_distributed`); Newton's method, multiplicities and the pole
+        test work on the exact characteristic function, which has no root at 0 from a window
+        (a true root at or near 0 is found like any other).
     limits : smithpred.Limits, optional
         Bounds the memory of the discretisation (its size grows with ``degree``).
 
@@ -152,7 +155,7 @@ def rightmost_roots(closed_loop: Any, n: int = 6, degree: int = 48,
     n = integer("n", n, minimum=1)
     degree = integer("degree", degree, minimum=4)
     given = as_delay_lti(closed_loop)
-    known = sum(given.distributed)  # roots at 0 of the lowered windows: not the system's
+    known = sum(given.distributed)  # roots at 0 of the lowered windows, not of the system
     sys = lower_distributed(given)
     size = sys.nstates + sys.ndelays * 4 * degree  # the degree may be doubled twice
     check_memory("degree", degree, 32.0 * size * size, limits_of(limits), "lower the degree")
@@ -166,11 +169,12 @@ def rightmost_roots(closed_loop: Any, n: int = 6, degree: int = 48,
         return _sorted(_without_zeros(roots, known))[:n]
     deg = int(degree)
     for _ in range(3):
-        visible, hidden = _refined_roots(sys, form, np.linalg.eigvals(_generator(sys, deg)), n)
-        if _complete(sys, visible, hidden, n):
+        eig = np.linalg.eigvals(_generator(sys, deg))
+        visible, hidden = _refined_roots(given, float(form.thetas[-1]), eig, n)
+        if _complete(sys, known, visible, hidden, n):
             break
         deg *= 2
-    roots = np.concatenate([visible, _without_zeros(hidden, known)]) if keep_hidden else visible
+    roots = np.concatenate([visible, hidden]) if keep_hidden else visible
     return _sorted(roots)[:n]
 
 
@@ -192,37 +196,40 @@ def _shifted(sys: DelayLTI, c: float) -> DelayLTI:
                     D22=sys.D22 * scale[None, :], tau=sys.tau)
 
 
-def _complete(sys: DelayLTI, visible: np.ndarray, hidden: np.ndarray, n: int) -> bool:
+def _complete(lowered: DelayLTI, known: int, visible: np.ndarray, hidden: np.ndarray,
+              n: int) -> bool:
     """Check with the argument principle that no root right of the n-th one was missed: the
     count of characteristic roots with ``Re s > c`` (just left of the n-th visible root) must
-    equal the number found there (hidden ones included)."""
+    equal the number found there (hidden ones included). The count is taken on the lowered
+    realisation (a shift ``s → s + c`` keeps point delays point delays), whose characteristic
+    function is ``s^known`` times the exact one: its ``known`` roots at 0 count when ``c < 0``."""
     if visible.size == 0:
         return True
     cut = np.sort(visible.real)[::-1][min(n, visible.size) - 1]
     c = cut - 1e-6 * (1.0 + abs(cut))
     try:
-        count = stability_report(_shifted(sys, c)).rhp_roots
+        count = stability_report(_shifted(lowered, c)).rhp_roots
     except IllConditionedError:
         return True
     found = np.count_nonzero(visible.real > c) + np.count_nonzero(hidden.real > c)
-    return count == found
+    return count == found + (known if c < 0 else 0)
 
 
-def _refined_roots(sys, form: RetardedForm, eig: np.ndarray, n: int
+def _refined_roots(sys: DelayLTI, theta_max: float, eig: np.ndarray, n: int
                    ) -> tuple[np.ndarray, np.ndarray]:
-    """Newton-refine the discretised eigenvalues rightmost first, until ``n`` visible roots are
-    found and every remaining candidate lies to their left; group, count multiplicities, and
-    split into poles of the transfer matrix and hidden modes."""
+    """Newton-refine the discretised eigenvalues rightmost first (on the exact characteristic
+    function of ``sys``, distributed channels included), until ``n`` visible roots are found and
+    every remaining candidate lies to their left; group, count multiplicities, and split into
+    poles of the transfer matrix and hidden modes."""
     eig = eig[np.argsort(-eig.real)]
     eig = eig[eig.imag >= -1e-9 * (1 + np.abs(eig))]
-    theta_max = float(form.thetas[-1])
     groups: list[complex] = []
     out: list[complex] = []
     hidden: list[complex] = []
     for z in eig[: 400]:
         if len(out) >= n and z.real < min(r.real for r in out) - 1e-6 * (1 + abs(z)):
             break
-        r = _newton(form, complex(z))
+        r = _newton(sys, complex(z))
         if r is None or -r.real * theta_max > _EXP_LIMIT:
             continue
         if any(abs(r - g) <= 1e-6 * (1 + abs(g)) for g in groups):

@@ -23,6 +23,7 @@ root at ``s = 0``. A rational system is a DelayLTI with no delays.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
@@ -105,6 +106,36 @@ def moving_integral_response(s: np.ndarray, tau: np.ndarray) -> np.ndarray:
     xl = x[~small]
     phi[~small] = -np.expm1(-xl) / xl
     return tau * phi
+
+
+def moving_integral_derivative(s: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    """``M_τ'(s)``, the derivative of ``(1 − e^(−sτ))/s``, to full relative accuracy.
+
+    ``M_τ'(s) = τ² φ'(sτ)`` with ``φ'(x) = Σ_k (−1)^k k x^(k−1)/(k+1)!`` (Horner, 20 terms) for
+    ``|x| < 1`` and ``φ'(x) = (e^(−x) − φ(x))/x`` beyond; ``M_τ'(0) = −τ²/2``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> d = moving_integral_derivative(np.array([0.0, 3j]), np.array([0.2]))
+    >>> bool(d[0] == -0.02)
+    True
+    >>> x = 0.6j                                  # closed form away from 0
+    >>> bool(abs(d[1] - 0.04 * (np.exp(-x) + np.expm1(-x) / x) / x) < 1e-16)
+    True
+    """
+    s, tau = np.broadcast_arrays(np.asarray(s, dtype=complex), np.asarray(tau, dtype=float))
+    x = s * tau
+    small = np.abs(x) < 1.0
+    dphi = np.empty(x.shape, dtype=complex)
+    xs = x[small]
+    acc = np.zeros(xs.shape, dtype=complex)
+    for k in range(20, 0, -1):  # Horner on Σ_k (−1)^k k x^(k−1)/(k+1)!
+        acc = acc * xs + (-1.0) ** k * k / math.factorial(k + 1)
+    dphi[small] = acc
+    xl = x[~small]
+    dphi[~small] = (np.exp(-xl) + np.expm1(-xl) / xl) / xl
+    return tau * tau * dphi
 
 
 @dataclass(frozen=True, eq=False)
@@ -420,6 +451,15 @@ class DelayLTI:
             d = np.array(self.distributed)
             delta[:, d] = moving_integral_response(s[:, None], self.tau[None, d])
         return delta
+
+    def delta_derivative(self, s: np.ndarray) -> np.ndarray:
+        """``Δ'(s)``, ``(len(s), ndelays)``: ``−τ_i e^(−sτ_i)`` or ``M_τi'(s)`` per channel."""
+        s = np.atleast_1d(np.asarray(s, dtype=complex))
+        out = -self.tau[None, :] * np.exp(-s[:, None] * self.tau[None, :])
+        if self.has_distributed:
+            d = np.array(self.distributed)
+            out[:, d] = moving_integral_derivative(s[:, None], self.tau[None, d])
+        return out
 
     def poles_rational(self) -> np.ndarray:
         """Eigenvalues of ``A`` (the rational part's poles, not the loop's characteristic roots)."""
