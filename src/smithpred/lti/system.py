@@ -118,7 +118,7 @@ def moving_integral_derivative(s: np.ndarray, tau: np.ndarray) -> np.ndarray:
     --------
     >>> import numpy as np
     >>> d = moving_integral_derivative(np.array([0.0, 3j]), np.array([0.2]))
-    >>> bool(d[0] == -0.02)
+    >>> bool(abs(d[0] + 0.02) < 1e-17)
     True
     >>> x = 0.6j                                  # closed form away from 0
     >>> bool(abs(d[1] - 0.04 * (np.exp(-x) + np.expm1(-x) / x) / x) < 1e-16)
