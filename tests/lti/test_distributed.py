@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 import smithpred as sp
 from smithpred.errors import DimensionMismatchError, InvalidParameterError
 from smithpred.lti import lower_distributed, pade_delay, pade_moving_integral
-from smithpred.lti.system import moving_integral_response
+from smithpred.lti.system import moving_integral_derivative, moving_integral_response
 
 mp.mp.dps = 40
 
@@ -30,6 +30,19 @@ def test_evaluation_has_full_relative_accuracy(s):
     ref = _mp_moving_integral(s, 0.2)
     got = complex(moving_integral_response(np.array([s]), np.array([0.2]))[0])
     assert abs(got - ref) <= 4e-16 * max(1.0, abs(0.2 * s)) * abs(ref)
+
+
+@pytest.mark.parametrize("s", [0j, 1e-9j, 3e-3 - 2e-3j, 0.95j / 0.2, 1.05j / 0.2, 7.0 + 40j,
+                               -3.0 + 2j])
+def test_derivative_has_full_relative_accuracy(s):
+    # M_τ'(s) (Newton's method on χ uses it) against mpmath's derivative of the closed form
+    tau = 0.2
+    z = mp.mpc(s.real, s.imag)
+    with mp.workdps(50):
+        ref = complex(mp.diff(lambda x: (1 - mp.exp(-x * tau)) / x if x != 0 else mp.mpf(tau),
+                              z if s != 0 else mp.mpf("1e-30")))
+    got = complex(moving_integral_derivative(np.array([s]), np.array([tau]))[0])
+    assert abs(got - ref) <= 8e-16 * max(1.0, abs(tau * s)) ** 2 * abs(ref)
 
 
 def test_element_and_validation():

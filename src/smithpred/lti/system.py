@@ -80,12 +80,36 @@ def _flags(value: Any, count: int) -> tuple[bool, ...]:
     return tuple(bool(f) for f in flags)
 
 
+#: Taylor coefficients (of x^j, j = 0..20) of φ(x) = (1 − e^(−x))/x and of φ'(x).
+_PHI = np.array([(-1.0) ** j / math.factorial(j + 1) for j in range(21)])
+_DPHI = np.array([(-1.0) ** (j + 1) * (j + 1) / math.factorial(j + 2) for j in range(21)])
+
+
+def _phi(s: np.ndarray, tau: np.ndarray, derivative: bool) -> np.ndarray:
+    """``τ φ(sτ)`` or ``τ² φ'(sτ)``: the series for ``|sτ| < 1`` (error below 1e-19), the
+    closed forms ``φ = −expm1(−x)/x`` and ``φ' = (e^(−x) − φ)/x`` beyond, where they lose no
+    digits."""
+    s, tau = np.broadcast_arrays(np.asarray(s, dtype=complex), np.asarray(tau, dtype=float))
+    x = s * tau
+    small = np.abs(x) < 1.0
+    out = np.empty(x.shape, dtype=complex)
+    xs = x[small]
+    acc = np.zeros(xs.shape, dtype=complex)
+    for c in (_DPHI if derivative else _PHI)[::-1]:  # Horner
+        acc = acc * xs + c
+    out[small] = acc
+    xl = x[~small]
+    phi = -np.expm1(-xl) / xl
+    out[~small] = (np.exp(-xl) - phi) / xl if derivative else phi
+    return tau * tau * out if derivative else tau * out
+
+
 def moving_integral_response(s: np.ndarray, tau: np.ndarray) -> np.ndarray:
     """``M_τ(s) = (1 − e^(−sτ))/s`` at every ``(s, τ)`` pair (broadcast), to full relative accuracy.
 
-    Written ``τ φ(sτ)`` with ``φ(x) = (1 − e^(−x))/x``: a Taylor series
-    ``Σ_k (−x)^k/(k+1)!`` (20 terms, error below 1e-19) for ``|x| < 1``, the closed form beyond,
-    where it loses no digits. The direct form ``(1 − e^(−sτ))/s`` loses ``eps/|sτ|`` near 0.
+    Written ``τ φ(sτ)`` with ``φ(x) = (1 − e^(−x))/x``: the Taylor series
+    ``Σ_k (−x)^k/(k+1)!`` for ``|x| < 1``, the closed form beyond. The direct form
+    ``(1 − e^(−sτ))/s`` loses ``eps/|sτ|`` near 0.
 
     Examples
     --------
@@ -94,25 +118,14 @@ def moving_integral_response(s: np.ndarray, tau: np.ndarray) -> np.ndarray:
     >>> bool(abs(m[0] - (0.2 - 0.02e-9j)) < 1e-17), bool(abs(m[1] + np.expm1(-0.4j) / 2j) < 1e-16)
     (True, True)
     """
-    s, tau = np.broadcast_arrays(np.asarray(s, dtype=complex), np.asarray(tau, dtype=float))
-    x = s * tau
-    small = np.abs(x) < 1.0
-    phi = np.empty(x.shape, dtype=complex)
-    xs = x[small]
-    acc = np.ones(xs.shape, dtype=complex)
-    for k in range(20, 0, -1):  # Horner on Σ_k (−x)^k / (k+1)!
-        acc = 1.0 - xs * acc / (k + 1)
-    phi[small] = acc
-    xl = x[~small]
-    phi[~small] = -np.expm1(-xl) / xl
-    return tau * phi
+    return _phi(s, tau, derivative=False)
 
 
 def moving_integral_derivative(s: np.ndarray, tau: np.ndarray) -> np.ndarray:
     """``M_τ'(s)``, the derivative of ``(1 − e^(−sτ))/s``, to full relative accuracy.
 
-    ``M_τ'(s) = τ² φ'(sτ)`` with ``φ'(x) = Σ_k (−1)^k k x^(k−1)/(k+1)!`` (Horner, 20 terms) for
-    ``|x| < 1`` and ``φ'(x) = (e^(−x) − φ(x))/x`` beyond; ``M_τ'(0) = −τ²/2``.
+    ``M_τ'(s) = τ² φ'(sτ)`` with ``φ'(x) = Σ_k (−1)^k k x^(k−1)/(k+1)!`` for ``|x| < 1`` and
+    ``φ'(x) = (e^(−x) − φ(x))/x`` beyond; ``M_τ'(0) = −τ²/2``.
 
     Examples
     --------
@@ -124,18 +137,7 @@ def moving_integral_derivative(s: np.ndarray, tau: np.ndarray) -> np.ndarray:
     >>> bool(abs(d[1] - 0.04 * (np.exp(-x) + np.expm1(-x) / x) / x) < 1e-16)
     True
     """
-    s, tau = np.broadcast_arrays(np.asarray(s, dtype=complex), np.asarray(tau, dtype=float))
-    x = s * tau
-    small = np.abs(x) < 1.0
-    dphi = np.empty(x.shape, dtype=complex)
-    xs = x[small]
-    acc = np.zeros(xs.shape, dtype=complex)
-    for k in range(20, 0, -1):  # Horner on Σ_k (−1)^k k x^(k−1)/(k+1)!
-        acc = acc * xs + (-1.0) ** k * k / math.factorial(k + 1)
-    dphi[small] = acc
-    xl = x[~small]
-    dphi[~small] = (np.exp(-xl) + np.expm1(-xl) / xl) / xl
-    return tau * tau * dphi
+    return _phi(s, tau, derivative=True)
 
 
 @dataclass(frozen=True, eq=False)
