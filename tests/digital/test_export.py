@@ -63,16 +63,33 @@ def test_1e7_closed_loop_steps_stay_bounded_without_drift(double_build):
     assert abs(m["y_mean_last"] - 1.0) < 1e-4  # regulated to r = 1 despite the 0.3 load bias
 
 
-def test_float_code_in_closed_loop(dc_1ms, tmp_path):
+def test_float_code_within_1e5_and_without_drift(dc_1ms, tmp_path):
     ex = dc_1ms.export_c(tmp_path, name="ctl_f", precision="float", n_vectors=30_000)
     assert "typedef float ctl_f_real;" in ex.header.read_text()
+    assert ex.tolerance == (1e-5, 1e-5) == sp.digital.export.TOLERANCES["float"]
+    exe = _build(ex, tmp_path)
+    code, m = _run(exe, "vectors", str(ex.vectors))
+    # plain float code errs by 2.6e-5 here; double-float where float fails: 3.7e-7
+    assert code == 0 and m["max_abs_error"] <= 1e-6 * m["max_abs_u"]
+    code, m = _run(exe, "loop", str(ex.vectors))
+    assert code == 0 and m["max_abs_error"] <= 1e-5 * m["max_abs_u"]
+    code, m = _run(exe, "closed", "2000000")
+    assert code == 0 and 0 < m["state_max"] < 1e4 and abs(m["y_mean_last"] - 1.0) < 1e-4
+    # against the long-double twin fed the same float measurements: small and not growing
+    # (float coefficients and increments upstream of the internal model made it grow linearly,
+    # 2e-6 -> 2e-5 between 10^6 and 10^7 steps)
+    assert m["err_last"] <= 1e-6 * m["max_abs_u"]
+    assert m["err_last"] <= 2 * m["err_first"]
+    assert m["window_sum_error"] <= 1e-9
+
+
+def test_float_fractional_window_without_h(thesis, tmp_path):
+    dc = sp.discretise(thesis["cv"], 0.003, computation_delay=1)  # f = 2/3, no H
+    ex = dc.export_c(tmp_path, name="frac_f", precision="float", n_vectors=3000)
     exe = _build(ex, tmp_path)
     for mode in ("vectors", "loop"):
         code, m = _run(exe, mode, str(ex.vectors))
-        assert code == 0 and m["max_abs_error"] <= 5e-5 * m["max_abs_u"]
-    code, m = _run(exe, "closed", "2000000")
-    assert code == 0 and 0 < m["state_max"] < 1e4 and abs(m["y_mean_last"] - 1.0) < 1e-4
-    assert m["err_last"] <= 1e-4 * m["max_abs_u"]  # bounded: the compensated float code
+        assert code == 0 and m["max_abs_error"] <= 1e-6 * m["max_abs_u"]
 
 
 def test_fractional_window_with_computation_delay_is_bit_identical(thesis, tmp_path):

@@ -21,7 +21,8 @@ window ``T_w = T̂d + c·Ts = (N + f)·Ts`` (c the computation delay in samples;
 * The section states are updated with compensated (Kahan) additions, so the marginal
   internal-model modes integrate their increments without a rounding drift: over 10^7 closed-loop
   steps the double code stays within ~3e-14 of a long-double recomputation fed the same
-  measurements, and the float code within ~3e-5 of max|u| without growing.
+  measurements. The float export carries in double-float what float rounding would spoil
+  (:mod:`.export_float`) and stays within 4.5e-7 of max|u| of it, without growing.
 * C0_d is re-solved in discrete time (:mod:`.design`): the closed-loop poles of the continuous
   design map to ``e^(p Ts)`` and Cv's internal-model poles sit exactly (to rounding) at z = 1 with
   their multiplicity and at ``e^(±jω_d Ts)``.
@@ -32,8 +33,8 @@ window ``T_w = T̂d + c·Ts = (N + f)·Ts`` (c the computation delay in samples;
   at Ts = 1 ms is unstable (spectral radius 1.0013) while "tustin" keeps it within 1e-4 of the
   continuous step response.
 
-The Python ``step`` is the reference implementation: the exported C code performs the same
-floating-point operations in the same order.
+The Python ``step`` is the reference implementation: the exported double C code performs the
+same floating-point operations in the same order.
 """
 
 from __future__ import annotations

@@ -3,10 +3,12 @@
 What is written to ``out_dir``
 ------------------------------
 * ``NAME.h``, ``NAME.c`` — the controller: a state struct of fixed-size arrays (no malloc, only
-  the C standard library), ``NAME_init``, ``NAME_reset`` and ``NAME_step(state, r, y) -> u``. The
-  step performs the operations of the Python reference :meth:`DiscreteController.step` in the
-  same order; coefficients are written as C99 hexadecimal floating constants, so in double
-  precision they are bit-identical to Python's (``precision="float"`` rounds them to float).
+  the C standard library), ``NAME_init``, ``NAME_reset`` and ``NAME_step(state, r, y) -> u``. In
+  double precision the step performs the operations of the Python reference
+  :meth:`DiscreteController.step` in the same order, with the coefficients written as C99
+  hexadecimal floating constants, so it is bit-identical to Python's. ``precision="float"``
+  computes where float rounding would show in double-float (:mod:`.export_float`: H, the
+  window and C0 entirely, the signal path of R̂ε^(−1)).
 * ``NAME_ref.h``, ``NAME_ref.c`` — the same controller in ``long double`` (the test's
   recomputation; not needed on the target).
 * ``NAME_plant.h`` — the exact ZOH-sampled plant with its delay (:mod:`.plant_sampling`) for
@@ -14,7 +16,8 @@ What is written to ``out_dir``
   (K̂/s · R̂0 · e^(−T̂d s)).
 * ``NAME_test.c`` — ``NAME_test vectors FILE`` replays a CSV of inputs and compares with the
   Python outputs; ``NAME_test closed STEPS`` runs the loop with noisy measurements and a biased
-  load against the long-double recomputation; ``NAME_test bench STEPS`` times the step.
+  load against the long-double recomputation fed the same measurements (rounded to the
+  controller's type); ``NAME_test bench STEPS`` times the step.
 * ``NAME_vectors.csv`` — ``r,y,u`` from a closed-loop run of the Python reference
   (``n_vectors`` rows), ``coefficients.json`` — :attr:`DiscreteController.coefficients`.
 
@@ -33,6 +36,7 @@ import numpy as np
 from ..errors import InvalidParameterError
 from ..lti import delay, series, tf
 from .controller import DiscreteController, _new_state, _step
+from .export_float import float_source
 from .plant_sampling import sample_plant
 from .sampled import sampled_loop
 
@@ -40,10 +44,14 @@ __all__ = ["CExport", "TOLERANCES", "export_c"]
 
 #: Relative tolerances (of max|u|) of the test program's ``vectors`` (replay) and ``loop``
 #: (closed-loop) modes. Double code is bit-identical to the Python reference in replay (rounding
-#: differences of the plant's matrix products only, in closed loop). Float code differs from the
-#: double reference by its own rounding: 2.7e-5 of max|u| on the thesis loop over 10^5 steps,
-#: bounded (compensated states and window sum: no drift over 10^7 steps).
-TOLERANCES = {"double": (1e-12, 1e-12), "float": (1e-4, 1e-4)}
+#: differences of the plant's matrix products only, in closed loop). Float code, measured on the
+#: thesis loop 2.3.3 at Ts = 1 ms over 10^5 steps: 3.7e-7 in replay (plain float code: 2.6e-5);
+#: 8.6e-6 in closed loop, where the float measurement sets the floor — once the two loops differ
+#: at all, y rounds to a neighbouring float now and then and the controller's direct gain
+#: (≈ 10 from y to u) passes that on (a double controller given float y and an output off by
+#: 1e-12 relative errs by 8.2e-6). Against the long-double recomputation fed the same
+#: measurements, 4.5e-7 of max|u| after 10^6 and after 10^7 steps: no drift.
+TOLERANCES = {"double": (1e-12, 1e-12), "float": (1e-5, 1e-5)}
 
 _TYPES = {"double": ("double", ""), "float": ("float", "f"), "long double": ("long double", "L")}
 
@@ -81,6 +89,8 @@ def _header(c: DiscreteController, name: str, ctype: str) -> str:
     fields.append(f"    {name}_real c0[{n_c}][4];   /* C0 sections */")
     fields.append(f"    {name}_real inv[{n_r}][4];  /* inverse-model sections */")
     fields.append(f"    {name}_real window[{c.N + 1}];  /* v[k-1..k-N-1] (ring) */")
+    if ctype == "float":
+        fields.append(f"    {name}_real window_lo[{c.N + 1}];  /* their low parts */")
     fields.append(f"    {name}_real sum;            /* sum of the N newest window values */")
     fields.append(f"    {name}_real csum;           /* its compensation */")
     fields.append(f"    {name}_real fresh;          /* exact restart accumulator */")
@@ -126,6 +136,8 @@ def _source(c: DiscreteController, name: str, precision: str) -> str:
             resets.append(f"    for (i = 0; i < {n}; ++i) for (j = 0; j < 4; ++j) "
                           f"s->{arr}[i][j] = {zero};")
     resets.append(f"    for (i = 0; i < {c.N + 1}; ++i) s->window[i] = {zero};")
+    if precision == "float":
+        resets.append(f"    for (i = 0; i < {c.N + 1}; ++i) s->window_lo[i] = {zero};")
     resets.append(f"    s->sum = {zero};\n    s->csum = {zero};\n    s->fresh = {zero};\n"
                   f"    s->cfresh = {zero};\n    s->pos = 0;\n    s->count = 0;")
     if c.computation_delay:
@@ -137,6 +149,8 @@ def _source(c: DiscreteController, name: str, precision: str) -> str:
         tail = (f"    {{\n        {T} out = s->line[s->lpos];\n        s->line[s->lpos] = u;\n"
                 f"        s->lpos = s->lpos + 1 < {c.computation_delay} ? s->lpos + 1 : 0;\n"
                 "        return out;\n    }")
+    if precision == "float":
+        return float_source(c, name, "\n".join(resets), tail)
     return f"""/* {name}.c - generated by smithpred; see {name}.h. C99, no dynamic memory.
  * Sections: (b0 d^2 + b1 d + b2)/(d^2 + a1 d + a2), d = (z - 1)/Ts, rows {{b0, b1, b2, a1, a2}}.
  * The window sum is restarted exactly every N steps (bounded rounding, no drift). */
@@ -235,6 +249,10 @@ static const double CY[{n}] = {mat(sp.C)[1:-1]};
 def _test_program(c: DiscreteController, name: str, precision: str, tol: float) -> str:
     T = f"{name}_real"
     R = f"{name}_ref"
+    # the window sum the step uses: double-float (hi - compensation, hi + lo values) in float
+    window_value, sum_value = (
+        ("(long double)s.window[i] + s.window_lo[i]", "((long double)s.sum - s.csum)")
+        if precision == "float" else ("(long double)s.window[i]", "(long double)s.sum"))
     return f"""/* {name}_test.c - tests of the generated controller (see the smithpred docs). */
 #include <stdio.h>
 #include <stdlib.h>
@@ -336,7 +354,7 @@ static int run_closed(long steps)
         for (i = 0; i < PLANT_NX; ++i) y += CY[i] * x[i];
         ym = y + amp * noise();
         u = (long double){name}_step(&s, ({T})rset, ({T})ym);
-        uref = {R}_step(&sr, (long double)rset, (long double)ym);
+        uref = {R}_step(&sr, (long double)rset, (long double)({T})ym);  /* the same input */
         e = fabsl(u - uref);
         if (k < tenth && e > err_first) err_first = e;
         if (k >= steps - tenth) {{ if (e > err_last) err_last = e; ymean += y; ++nlast; }}
@@ -354,10 +372,10 @@ static int run_closed(long steps)
         for (i = 0; i < PLANT_NX; ++i) x[i] = xn[i];
     }}
     for (i = 0; i < {c.N + 1}; ++i)
-        if (i != s.pos) exact += (long double)s.window[i];
+        if (i != s.pos) exact += {window_value};
     printf("steps=%ld max_abs_u=%.10Lg err_first=%.6Lg err_last=%.6Lg state_max=%.10Lg "
            "window_sum_error=%.6Lg y_mean_last=%.12g\\n", steps, umax, err_first, err_last, smax,
-           fabsl((long double)s.sum - exact), nlast ? ymean / nlast : 0.0);
+           fabsl({sum_value} - exact), nlast ? ymean / nlast : 0.0);
     return isfinite((double)umax) && isfinite((double)smax) ? 0 : 1;
 }}
 
