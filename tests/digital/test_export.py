@@ -81,6 +81,9 @@ def test_float_code_within_1e5_and_without_drift(dc_1ms, tmp_path):
     assert m["err_last"] <= 1e-6 * m["max_abs_u"]
     assert m["err_last"] <= 2 * m["err_first"]
     assert m["window_sum_error"] <= 1e-9
+    code, m = _run(exe, "closed", "2000000", "0")  # no noise: no rounding to average out
+    assert code == 0 and m["err_last"] <= 1e-6 * m["max_abs_u"]
+    assert m["err_last"] <= 2 * m["err_first"]
 
 
 def test_float_fractional_window_without_h(thesis, tmp_path):

@@ -15,8 +15,9 @@ What is written to ``out_dir``
   the closed-loop test; by default the model the controller was designed for
   (K̂/s · R̂0 · e^(−T̂d s)).
 * ``NAME_test.c`` — ``NAME_test vectors FILE`` replays a CSV of inputs and compares with the
-  Python outputs; ``NAME_test closed STEPS`` runs the loop with noisy measurements and a biased
-  load against the long-double recomputation fed the same measurements (rounded to the
+  Python outputs (``loop FILE``: in closed loop with the plant); ``NAME_test closed STEPS
+  [NOISE]`` runs the loop with measurement noise (amplitude 1e-3 by default) and a biased load
+  against the long-double recomputation fed the same measurements (rounded to the
   controller's type); ``NAME_test bench STEPS`` times the step.
 * ``NAME_vectors.csv`` — ``r,y,u`` from a closed-loop run of the Python reference
   (``n_vectors`` rows), ``coefficients.json`` — :attr:`DiscreteController.coefficients`.
@@ -333,11 +334,11 @@ static int run_vectors(const char *path, int closed, double tol)
     return (n > 0 && err <= tol * umax) ? 0 : 1;
 }}
 
-static int run_closed(long steps)
+static int run_closed(long steps, double amp)
 {{
     static double ubuf[PLANT_NP + 2];
     double x[PLANT_NX], xn[PLANT_NX];
-    const double rset = 1.0, bias = 0.3, amp = 1e-3;
+    const double rset = 1.0, bias = 0.3;
     long double err_first = 0.0L, err_last = 0.0L, umax = 0.0L, smax = 0.0L, exact = 0.0L;
     double ymean = 0.0;
     long k, nlast = 0, tenth = steps / 10;
@@ -402,9 +403,12 @@ int main(int argc, char **argv)
 {{
     if (argc == 3 && strcmp(argv[1], "vectors") == 0) return run_vectors(argv[2], 0, {tol[0]!r});
     if (argc == 3 && strcmp(argv[1], "loop") == 0) return run_vectors(argv[2], 1, {tol[1]!r});
-    if (argc == 3 && strcmp(argv[1], "closed") == 0) return run_closed(atol(argv[2]));
+    if (argc == 3 && strcmp(argv[1], "closed") == 0) return run_closed(atol(argv[2]), 1e-3);
+    if (argc == 4 && strcmp(argv[1], "closed") == 0)
+        return run_closed(atol(argv[2]), atof(argv[3]));
     if (argc == 3 && strcmp(argv[1], "bench") == 0) return run_bench(atol(argv[2]));
-    fprintf(stderr, "usage: %s vectors FILE | closed STEPS | bench STEPS\\n", argv[0]);
+    fprintf(stderr, "usage: %s vectors FILE | loop FILE | closed STEPS [NOISE] | bench STEPS\\n",
+            argv[0]);
     return 2;
 }}
 """

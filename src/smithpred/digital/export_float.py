@@ -25,7 +25,9 @@ What the float code does
 ------------------------
 * H, e = H r − y, the window ``m = Ts·(S + f·v[k−N−1])``, e − m and C0: full double-float —
   coefficients as ``hi + lo`` pairs (with the Veltkamp halves of ``hi`` for exact products),
-  states, products and sums (Knuth's TwoSum, Dekker's product); the window holds v as hi and lo.
+  states, products and sums (Knuth's TwoSum, Dekker's product); the window holds v as hi and lo
+  (with v rounded to float in the window, a noise-free run drifts: 3e-7 → 2.5e-6 of max|u|
+  between 10^6 and 10^7 steps; with measurement noise the rounding averages out).
   Absolute error ~u_f²·|operands| (u_f = 2^−24), so the internal-model poles stay on the unit
   circle to about 1e-14 and no bias builds up.
 * v/K̂ and R̂ε^(−1), downstream of the internal model: the signal path (section outputs and the
