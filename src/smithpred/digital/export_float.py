@@ -120,7 +120,7 @@ static const {T} FTAP[4] = {_quad(c.f)};
 static const {T} KINV[4] = {_quad(1.0 / c.K_hat)};
 {arrays}
 /* a + b = *s + *e exactly (TwoSum). */
-static void two_sum({T} a, {T} b, {T} *s, {T} *e)
+static inline void two_sum({T} a, {T} b, {T} *s, {T} *e)
 {{
     {T} t = a + b;
     {T} bb = t - a;
@@ -129,7 +129,7 @@ static void two_sum({T} a, {T} b, {T} *s, {T} *e)
 }}
 
 /* *h + *l renormalised (|*h| >= |*l| up to rounding). */
-static void renorm({T} *h, {T} *l)
+static inline void renorm({T} *h, {T} *l)
 {{
     {T} t = *h + *l;
     *l = *l - (t - *h);
@@ -137,7 +137,7 @@ static void renorm({T} *h, {T} *l)
 }}
 
 /* c x = *p + *e exactly (Dekker), c given with its halves ch + cl. */
-static void two_prod({T} c, {T} ch, {T} cl, {T} x, {T} *p, {T} *e)
+static inline void two_prod({T} c, {T} ch, {T} cl, {T} x, {T} *p, {T} *e)
 {{
     {T} t = {_f(float(_SPLIT))} * x;
     {T} xh = t - (t - x);
@@ -147,7 +147,7 @@ static void two_prod({T} c, {T} ch, {T} cl, {T} x, {T} *p, {T} *e)
 }}
 
 /* *ph + *pl = k (xh + xl), k a constant {{hi, lo, halves of hi}}. */
-static void mul(const {T} k[4], {T} xh, {T} xl, {T} *ph, {T} *pl)
+static inline void mul(const {T} k[4], {T} xh, {T} xl, {T} *ph, {T} *pl)
 {{
     two_prod(k[0], k[2], k[3], xh, ph, pl);
     *pl += k[0] * xl + k[1] * xh;
@@ -155,7 +155,7 @@ static void mul(const {T} k[4], {T} xh, {T} xl, {T} *ph, {T} *pl)
 }}
 
 /* *ah + *al += bh + bl. */
-static void add({T} *ah, {T} *al, {T} bh, {T} bl)
+static inline void add({T} *ah, {T} *al, {T} bh, {T} bl)
 {{
     {T} s, e;
     two_sum(*ah, bh, &s, &e);
@@ -167,7 +167,7 @@ static void add({T} *ah, {T} *al, {T} bh, {T} bl)
 
 /* (*h - *c) += xh + xl: a double-float accumulator whose low part is kept negated, as the
  * compensation of a Kahan sum. */
-static void accumulate({T} *h, {T} *c, {T} xh, {T} xl)
+static inline void accumulate({T} *h, {T} *c, {T} xh, {T} xl)
 {{
     {T} t = -*c;
     add(h, &t, xh, xl);
