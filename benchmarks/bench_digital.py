@@ -114,7 +114,8 @@ def main() -> str:
         f"{drift['double'][1]:.1e} in double, {drift['float'][1]:.1e} in float.",
         "",
         f"Float32 coefficients, worst relative pole error of R̂ε^(-1)·C0: one direct-form "
-        f"z polynomial {direct:.2e}, δ-operator sections {delta:.2e}.",
+        f"z polynomial {direct:.2e}, δ-operator sections {delta:.2e} (the float export "
+        "keeps only R̂ε^(-1)'s coefficients in float; C0's and H's are double-float pairs).",
         "",
     ])
     print(text)
