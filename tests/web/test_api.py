@@ -132,6 +132,29 @@ def test_live_data_matches_the_simulation(client, small_document):
     assert len(live["nyquist"]["re"]) == len(live["omega"]) == 200
 
 
+def test_live_frequency_data_is_the_loop_gain_and_disturbance_transfer(client, small_document):
+    """G(jω) and |T_yd(jω)| of ``/api/live`` (pointwise from P and Cv) against the state-space
+    systems of :func:`smithpred.loop_gain` and :func:`smithpred.disturbance_magnitude`."""
+    import numpy as np
+
+    import smithpred as sp
+    from smithpred.config import build, parse_document
+
+    small_document["plant"]["true"]["K"] = 24.0
+    live = client.post("/api/live", json={"arm": small_document}).json()
+    setup = build(parse_document(small_document))
+    w = np.array(live["omega"])
+    g = sp.loop_gain(setup.true_plant, setup.controller).frequency_response(w)
+    tyd = sp.disturbance_magnitude(setup.true_plant, setup.controller, w)
+    got = np.array(live["nyquist"]["re"]) + 1j * np.array(live["nyquist"]["im"])
+    np.testing.assert_allclose(got, g, rtol=1e-9, atol=0)
+    np.testing.assert_allclose(live["disturbance"], tyd, rtol=1e-9, atol=0)
+    loop = sp.velocity_loop(setup.true_plant, setup.controller, H=setup.H)
+    t = np.array(live["responses"]["load"]["t"])
+    ref = sp.step_response(loop, t, input="d")
+    np.testing.assert_allclose(live["responses"]["load"]["y"], ref.output("y"), atol=1e-6)
+
+
 def test_stream_reports_progress_then_the_analyze_answer(client, small_document):
     lines = [json.loads(line) for line in
              client.post("/api/analyze/stream", json={"arm": small_document}).text.splitlines()]

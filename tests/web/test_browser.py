@@ -121,3 +121,26 @@ def test_vm_map_and_robustness_on_demand(page):
     assert "one_at_a_time" in page.text_content("#robustness")
     assert page.get_attribute("#robustness", "data-all-stable") in ("true", "false")
     assert page.errors == []
+
+
+def test_an_unstable_loop_shows_the_exact_verdict_and_meaningless_margins(page):
+    before = page.evaluate("window.smithpred.marginsUpdates")
+    _fill(page, "plant.true.Td", 0.6)  # three times the delay designed for
+    _wait_margins(page, before)
+    api = page.evaluate(
+        "async () => (await fetch('/api/margins', {method: 'POST', headers: "
+        "{'Content-Type': 'application/json'}, body: JSON.stringify({arm: doc})})).json()")
+    assert not api["margins"]["true"]["meaningful"]
+    verdict = page.locator("#unstable li[data-loop=true]")
+    assert verdict.text_content() == "true plant: " + api["unstable"]["true"]
+    assert verdict.text_content().startswith("true plant: closed loop UNSTABLE (exact verdict)")
+    assert page.text_content("#margins td[data-key=stable]") == "UNSTABLE"
+    marked = page.locator("#margins td.meaningless")
+    assert marked.count() == 7 and marked.first.text_content().endswith(" !")
+    assert "meaningless" in page.text_content("#meaningless")
+    before = page.evaluate("window.smithpred.marginsUpdates")
+    _fill(page, "plant.true.Td", 0.2)  # stable again: the marks go
+    _wait_margins(page, before)
+    assert page.locator("#unstable li, #margins td.meaningless").count() == 0
+    assert page.text_content("#meaningless") == ""
+    assert page.errors == []

@@ -3,6 +3,7 @@ web API (NaN and infinities become ``null``, complex numbers ``{"re", "im"}``)."
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable
 from typing import Any
 
@@ -60,7 +61,7 @@ def finite_json(data: Any) -> Any:
     if isinstance(data, list | tuple):
         return [finite_json(v) for v in data]
     if isinstance(data, float | np.floating):
-        return float(data) if np.isfinite(data) else None
+        return float(data) if math.isfinite(data) else None
     return data
 
 

@@ -2,6 +2,11 @@
 responses (velocity y and torque u, exact-delay simulation), |T_yd(jω)| (3.2.2) and the Nyquist
 curve of G = P·Cv (3.3) with the true plant, on the arm file's own time and frequency grids.
 
+It runs on every keystroke, so each system is built once per request: the true plant P (2.2)
+once, for the loop and for the frequency data; the velocity loop once, for both responses; and
+G(jω) = P(jω)·Cv(jω) and T_yd(jω) = P(jω)/(1 + G(jω)) pointwise from the exact responses of P
+and Cv (the values :func:`smithpred.loop_gain` and :func:`smithpred.disturbance_magnitude` give).
+
 The margins are not here: the page takes them from ``/api/margins``, which is ``/api/analyze``
 (the CLI's ``analyze`` code path) without the sweeps, so every number in its margins table is
 the CLI's.
@@ -9,12 +14,14 @@ the CLI's.
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 from typing import Any
 
 import numpy as np
 
 from ..config.build import ArmSetup
+from ..config.keys import arm_keys
 from ..config.schema import RunSpec, SignalSpec
 from ..config.simulation_report import simulate_runs
 
@@ -28,9 +35,10 @@ _LIVE_RUNS = (
 )
 
 
-def _series(x: np.ndarray, stride: int) -> list[float | None]:
-    values = np.asarray(x, dtype=float)[::stride]
-    return [float(v) if np.isfinite(v) else None for v in values]
+def _series(x: Any, stride: int = 1) -> list[float | None]:
+    """Every ``stride``-th sample as JSON numbers (None where not finite)."""
+    values = np.asarray(x, dtype=float)[::stride].tolist()
+    return [v if math.isfinite(v) else None for v in values]
 
 
 def live_report(setup: ArmSetup) -> dict[str, Any]:
@@ -46,27 +54,33 @@ def live_report(setup: ArmSetup) -> dict[str, Any]:
     >>> round(live["responses"]["setpoint"]["y"][-1], 3)   # type 1: no steady-state error
     1.0
     """
-    from .. import analysis as an
+    from ..analysis.loops import feedback_path, plant_system
+    from ..design import velocity_loop
 
     cfg = setup.config
+    with arm_keys(cfg, "controller"):
+        P = plant_system(setup.true_plant)
+        loop = velocity_loop(P, setup.controller, H=setup.H)
+        Cv = feedback_path(setup.controller)
     live_setup = replace(setup, config=replace(
         cfg, simulation=replace(cfg.simulation, runs=_LIVE_RUNS)))
     responses = {}
-    for res in simulate_runs(live_setup):
+    for res in simulate_runs(live_setup, loop):
         stride = max(1, -(-res.t.size // PLOT_SAMPLES))
         responses[res.name] = {
             "t": _series(res.t, stride), "y": _series(res.y, stride),
             "u": _series(res.u, stride), "metrics": res.metrics,
         }
     omega = np.asarray(cfg.analysis.frequencies)
-    G = an.loop_gain(setup.true_plant, setup.controller)
-    g = an.nyquist_data(G, omega=omega).response
-    tyd = an.disturbance_magnitude(setup.true_plant, setup.controller, omega)
+    with arm_keys(cfg, "analysis.frequencies"), np.errstate(all="ignore"):
+        p = P.frequency_response(omega)
+        g = p * Cv.frequency_response(omega)
+        tyd = np.abs(p / (1.0 + g))
     return {
         "responses": responses,
-        "omega": _series(omega, 1),
-        "nyquist": {"re": _series(g.real, 1), "im": _series(g.imag, 1)},
-        "disturbance": _series(tyd, 1),
+        "omega": _series(omega),
+        "nyquist": {"re": _series(g.real), "im": _series(g.imag)},
+        "disturbance": _series(tyd),
         "warnings": list(setup.warnings),
         "K_hat": setup.controller.K_hat,
         "Td_hat": setup.controller.Td_hat,

@@ -308,7 +308,7 @@ async function updateMargins() {
   if (seq !== marginsSeq) return;
   const table = document.getElementById("margins");
   if (!r.ok) { table.dataset.state = "invalid"; return; }
-  drawMargins(r.data.margins);
+  drawMargins(r.data.margins, r.data.unstable);
   table.dataset.state = "fresh";
   window.smithpred.margins.push(performance.now() - since);
   window.smithpred.marginsUpdates += 1;
@@ -329,9 +329,23 @@ function fmt(v) {
   if (typeof v === "boolean") return v ? "stable" : "UNSTABLE";
   return Number(v).toPrecision(4);
 }
-function drawMargins(margins) {
+function drawMargins(margins, unstable) {
+  // as `smithpred analyze`: the exact UNSTABLE verdict first, the margins of an unstable loop
+  // marked "!" (they measure the distance to instability of a stable loop only)
   const loops = Object.keys(margins);
   const table = document.getElementById("margins");
+  const verdicts = document.getElementById("unstable");
+  verdicts.innerHTML = "";
+  for (const [loop, message] of Object.entries(unstable || {})) {
+    const li = document.createElement("li");
+    li.dataset.loop = loop;
+    li.textContent = `${loop} plant: ${message}`;
+    verdicts.appendChild(li);
+  }
+  const meaningless = loops.filter((l) => !margins[l].meaningful);
+  const note = document.getElementById("meaningless");
+  note.textContent = meaningless.length ? `! meaningless: the loop with the ${meaningless.join(" and ")}` +
+    " plant is UNSTABLE (margins measure the distance to instability of a stable loop)" : "";
   table.querySelector("thead tr").innerHTML =
     "<th></th>" + loops.map((l) => `<th>${l} plant</th>`).join("");
   const body = table.querySelector("tbody");
@@ -349,6 +363,7 @@ function drawMargins(margins) {
       td.dataset.value = JSON.stringify(v);
       td.textContent = fmt(v);
       if (key === "stable") td.className = v ? "ok" : "bad";
+      else if (!margins[loop].meaningful) { td.textContent += " !"; td.className = "meaningless"; }
       tr.appendChild(td);
     }
     body.appendChild(tr);
