@@ -155,6 +155,47 @@ def test_live_frequency_data_is_the_loop_gain_and_disturbance_transfer(client, s
     np.testing.assert_allclose(live["responses"]["load"]["y"], ref.output("y"), atol=1e-6)
 
 
+def test_export_answer_and_zip_are_the_cli_export(client, small_document, tmp_path,
+                                                  monkeypatch, capsys):
+    import io
+    import tempfile
+    import zipfile
+
+    scratch = tmp_path / "scratch"
+    scratch.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(scratch))
+    body = {"arm": small_document, "Ts": 0.01, "precision": "float"}
+    api = client.post("/api/export", json=body)
+    assert api.status_code == 200
+    cli = _cli_json(tmp_path, monkeypatch, capsys, small_document, "export", "--Ts", "0.01",
+                    "--precision", "float", "--out", "c")
+    assert api.json() == cli
+    assert cli["stable"] and cli["margins"]["sampled"]["vector_margin"] > 0.5
+    r = client.post("/api/export.zip", json=body)
+    assert r.status_code == 200 and r.headers["content-type"] == "application/zip"
+    assert 'filename="smithpred_controller.zip"' in r.headers["content-disposition"]
+    archive = zipfile.ZipFile(io.BytesIO(r.content))
+    assert sorted(archive.namelist()) == sorted([*cli["files"], "verification.json"])
+    assert json.loads(archive.read("verification.json")) == cli
+    for name in cli["files"]:
+        assert archive.read(name) == (tmp_path / "c" / name).read_bytes(), name
+    assert list(scratch.iterdir()) == []  # the server's temporary directory is gone
+
+
+@pytest.mark.parametrize(("options", "text"), [
+    ({}, "Ts: required: the sample time (s)"),
+    ({"Ts": "abc"}, "Ts = abc: must be a real number, not a string"),
+    ({"Ts": -0.01}, "Ts = -0.01: must be finite and > 0"),
+    ({"Ts": 0.5}, "Ts = 0.5: must be below the predictor delay T̂d = 0.2 s"),
+    ({"Ts": 0.01, "precision": "quad"}, "precision = quad: must be one of ['double', 'float']"),
+    ({"Ts": 0.01, "N": 3}, 'the body must be {"arm": <arm document>, "Ts": ..., "precision"'),
+])
+def test_export_refusals_are_422_naming_the_option(client, example_document, options, text):
+    r = client.post("/api/export", json={"arm": example_document, **options})
+    assert r.status_code == 422
+    assert any(i["text"].startswith(text) for i in r.json()["issues"]), r.json()
+
+
 def test_stream_reports_progress_then_the_analyze_answer(client, small_document):
     lines = [json.loads(line) for line in
              client.post("/api/analyze/stream", json={"arm": small_document}).text.splitlines()]

@@ -10,20 +10,12 @@ warns when π/Ts is below the fastest mode of R̂ε^(−1).
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 from typing import Any
 
-from ..config.analysis_report import margins_json
-from .armfile import (
-    add_file_argument,
-    check_out,
-    load_setup,
-    number_json,
-    print_json,
-    staged_out,
-)
+from ..config.export_report import PRECISIONS, verified_export, write_export
+from .armfile import add_file_argument, check_out, load_setup, print_json, staged_out
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -38,32 +30,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--Ts", type=float, required=True, help="sample time (s), below T̂d")
     p.add_argument("--out", type=Path, required=True, metavar="DIR",
                    help="output directory (created; existing files are overwritten)")
-    p.add_argument("--precision", choices=("double", "float"), default="double",
+    p.add_argument("--precision", choices=PRECISIONS, default="double",
                    help="C floating-point type (default double)")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.set_defaults(func=run)
-
-
-def summary(v: Any, dc: Any, export: Any, precision: str) -> dict[str, Any]:
-    """The content of verification.json."""
-    return {
-        "Ts": v.Ts,
-        "precision": precision,
-        "stable": bool(v.stable),
-        "spectral_radius": v.spectral_radius,
-        "window": {"N": dc.N, "f": dc.f, "fractional_delay_error": dc.fractional_delay_error},
-        "margins": {"sampled": margins_json(v.margins), "continuous":
-                    margins_json(v.continuous_margins)},
-        "rejection": [{"frequency": r.frequency, "sampled_gain": number_json(r.sampled_gain),
-                       "continuous_gain": number_json(r.continuous_gain)} for r in v.rejection],
-        "step_deviation": {"max_abs": number_json(v.step_deviation), "horizon_s": v.horizon_s},
-        "aliasing": {"warning": bool(v.aliasing), "nyquist_frequency": v.nyquist_frequency,
-                     "fastest_inverse_mode": v.fastest_inverse_mode},
-        "state_numbers": dc.state_size,
-        "files": sorted(p.name for p in export.header.parent.iterdir()),
-        "compile": "cc -std=c99 -Wall -Wextra -Werror -O2 -o test "
-                   + " ".join(p.name for p in export.sources) + " -lm",
-    }
 
 
 def _print(s: dict[str, Any], file: str) -> None:
@@ -89,17 +59,13 @@ def _print(s: dict[str, Any], file: str) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..digital import discretise, export_c, require_stable, verify
-
     problem = check_out(args.out, "export")
     if problem:
         print(problem, file=sys.stderr)
         return 2
     setup = load_setup(args)
-    dc = discretise(setup.controller, args.Ts, H=setup.H)
-    sim = setup.config.simulation
-    v = verify(setup.true_plant, dc, horizon=sim.horizon, dt=sim.dt)
-    require_stable(v)
+    verified = verified_export(setup, args.Ts)
+    v = verified.verification
     if v.aliasing:
         print(f"smithpred export: warning: the Nyquist frequency pi/Ts = {v.nyquist_frequency:.4g}"
               f" rad/s is below the fastest mode of the inverse filter "
@@ -107,9 +73,7 @@ def run(args: argparse.Namespace) -> int:
               file=sys.stderr)
     out = args.out
     with staged_out(out) as tmp:
-        export = export_c(dc, tmp, precision=args.precision, plant=setup.true_plant)
-        s = summary(v, dc, export, args.precision)
-        (tmp / "verification.json").write_text(json.dumps(s, indent=2) + "\n", encoding="utf-8")
+        s = write_export(setup, verified, tmp, args.precision)
     if args.json:
         print_json(s)
     else:

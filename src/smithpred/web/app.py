@@ -9,16 +9,21 @@ messages; a request body over :data:`MAX_BODY_BYTES` is 413. The computations ar
 the arm file's own limits (grid sizes, horizons) and run at most :data:`WORKERS` at a time.
 
 The server reads no file but its fixed assets (the page, and ``plotly.min.js`` from the
-``plotly`` package) and the arm file it was started with (read once, by the caller); it writes
-none, runs no shell and evaluates no input.
+``plotly`` package) and the arm file it was started with (read once, by the caller); it runs no
+shell and evaluates no input. It writes nothing but the C export of ``/api/export`` and
+``/api/export.zip`` (the CLI's ``smithpred export`` code path), into a temporary directory that
+is deleted before the answer is sent (the zip is built in memory).
 """
 
 from __future__ import annotations
 
 import importlib.util
+import io
 import json
 import queue
+import tempfile
 import threading
+import zipfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
@@ -37,6 +42,7 @@ from fastapi.responses import (
 from ..config import ArmSetup, ConfigError, Issue, arm_toml, build, parse_document
 from ..config.analysis_report import analyse, analysis_report
 from ..config.design_report import design_report
+from ..config.export_report import PRECISIONS, verified_export, write_export
 from ..config.jsonout import finite_json
 from ..config.simulation_report import (
     closed_loop,
@@ -44,7 +50,7 @@ from ..config.simulation_report import (
     simulate_runs,
     simulation_report,
 )
-from ..errors import SmithPredError
+from ..errors import InvalidParameterError, SmithPredError
 from .live import live_report
 
 __all__ = ["MAX_BODY_BYTES", "SOURCE", "WORKERS", "create_app"]
@@ -84,8 +90,9 @@ def _error(status: int, issues: list[Issue] | tuple[Issue, ...]) -> JSONResponse
                          "issues": _issues_json(issues)}, status_code=status)
 
 
-async def _document(request: Request) -> Any:
-    """The ``arm`` of a ``{"arm": {...}}`` body (size-limited, parsed without eval)."""
+async def _document(request: Request, options: tuple[str, ...] = ()) -> Any:
+    """The ``arm`` of a ``{"arm": {...}}`` body (size-limited, parsed without eval); with
+    ``options``, the pair (arm, the body's other keys, each one of ``options``)."""
     kind = request.headers.get("content-type", "").split(";")[0].strip().lower()
     if kind != "application/json":  # also makes a browser ask before a cross-site request
         raise _BadRequest(415, [Issue("", "the body must be application/json")])
@@ -101,9 +108,13 @@ async def _document(request: Request) -> Any:
         payload = json.loads(body)
     except (ValueError, RecursionError):
         raise _BadRequest(422, [Issue("", "the body is not valid JSON")]) from None
-    if not isinstance(payload, dict) or set(payload) != {"arm"}:
-        raise _BadRequest(422, [Issue("", 'the body must be {"arm": <arm document>}')])
-    return payload["arm"]
+    if not isinstance(payload, dict) or "arm" not in payload or not set(payload) <= {
+            "arm", *options}:
+        shape = ", ".join(['"arm": <arm document>', *(f'"{k}": ...' for k in options)])
+        raise _BadRequest(422, [Issue("", f"the body must be {{{shape}}}")])
+    if not options:
+        return payload["arm"]
+    return payload["arm"], {k: v for k, v in payload.items() if k != "arm"}
 
 
 def _setup(document: Any) -> ArmSetup:
@@ -111,11 +122,16 @@ def _setup(document: Any) -> ArmSetup:
 
 
 def _computed(section: str, compute: Callable[[], Any]) -> Any:
-    """Run ``compute``; a library refusal (e.g. a work limit) becomes an issue of ``section``."""
+    """Run ``compute``; a library refusal (e.g. a work limit) becomes an issue of ``section``
+    (of the parameter itself when the refusal names ``section``)."""
     try:
         return compute()
     except ConfigError:
         raise
+    except InvalidParameterError as exc:
+        if exc.name == section:
+            raise ConfigError(SOURCE, [Issue(section, exc.allowed, exc.value)]) from None
+        raise ConfigError(SOURCE, [Issue(section, str(exc))]) from None
     except SmithPredError as exc:
         raise ConfigError(SOURCE, [Issue(section, str(exc))]) from None
 
@@ -151,6 +167,38 @@ def _analyze(document: Any, progress: Any = None) -> Any:
 def _live(document: Any) -> Any:
     setup = _setup(document)
     return _computed("simulation", lambda: live_report(setup))
+
+
+def _export_options(options: dict[str, Any]) -> tuple[float, str]:
+    """The sample time ``Ts`` (required) and ``precision`` of an export request."""
+    from .._checks import positive
+
+    if "Ts" not in options:
+        raise ConfigError(SOURCE, [Issue("Ts", "required: the sample time (s)")])
+    Ts = _computed("Ts", lambda: positive("Ts", options["Ts"]))
+    precision = options.get("precision", "double")
+    if precision not in PRECISIONS:
+        raise ConfigError(SOURCE, [Issue("precision", f"must be one of {list(PRECISIONS)}",
+                                         precision)])
+    return Ts, precision
+
+
+def _export(request: tuple[Any, dict[str, Any]], zipped: bool = False) -> Any:
+    """``smithpred export --json`` of the document (or, ``zipped``, the zip of the files it
+    writes), computed in a temporary directory deleted before returning."""
+    document, options = request
+    Ts, precision = _export_options(options)
+    setup = _setup(document)
+    run = _computed("Ts", lambda: verified_export(setup, Ts))
+    with tempfile.TemporaryDirectory(prefix="smithpred-export-") as tmp:
+        summary = _computed("Ts", lambda: write_export(setup, run, Path(tmp), precision))
+        if not zipped:
+            return summary
+        data = io.BytesIO()
+        with zipfile.ZipFile(data, "w", zipfile.ZIP_DEFLATED) as archive:
+            for path in sorted(Path(tmp).iterdir()):
+                archive.write(path, path.name)
+        return data.getvalue()
 
 
 def create_app(document: Any, allowed_hosts: list[str] | None = None) -> FastAPI:
@@ -192,15 +240,17 @@ def create_app(document: Any, allowed_hosts: list[str] | None = None) -> FastAPI
             return compute(document)
     plotly_js = _plotly_js()
 
-    async def answer(request: Request, compute: Callable[[Any], Any]) -> Response:
+    async def answer(request: Request, compute: Callable[[Any], Any],
+                     options: tuple[str, ...] = (),
+                     respond: Callable[[Any], Response] | None = None) -> Response:
         try:
-            document = await _document(request)
+            document = await _document(request, options)
             result = await anyio.to_thread.run_sync(bounded, compute, document)
         except _BadRequest as exc:
             return _error(exc.status, exc.issues)
         except ConfigError as exc:
             return _error(422, exc.issues)
-        return JSONResponse(finite_json(result))
+        return JSONResponse(finite_json(result)) if respond is None else respond(result)
 
     @app.get("/", include_in_schema=False)
     def index() -> FileResponse:
@@ -241,6 +291,20 @@ def create_app(document: Any, allowed_hosts: list[str] | None = None) -> FastAPI
     @app.post("/api/live")
     async def live(request: Request) -> Response:
         return await answer(request, _live)
+
+    @app.post("/api/export")
+    async def export(request: Request) -> Response:
+        """``smithpred export --json``: body ``{"arm": ..., "Ts": s, "precision": ...}``."""
+        return await answer(request, _export, ("Ts", "precision"))
+
+    @app.post("/api/export.zip")
+    async def export_zip(request: Request) -> Response:
+        """The files ``smithpred export`` writes (C controller, tests, vectors,
+        ``verification.json``) as one zip download."""
+        return await answer(request, lambda req: _export(req, zipped=True), ("Ts", "precision"),
+                            lambda data: Response(data, media_type="application/zip", headers={
+                                "Content-Disposition":
+                                    'attachment; filename="smithpred_controller.zip"'}))
 
     @app.post("/api/arm.toml")
     async def download(request: Request) -> Response:
