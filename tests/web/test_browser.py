@@ -144,3 +144,41 @@ def test_an_unstable_loop_shows_the_exact_verdict_and_meaningless_margins(page):
     assert page.locator("#unstable li, #margins td.meaningless").count() == 0
     assert page.text_content("#meaningless") == ""
     assert page.errors == []
+
+
+def test_digital_controller_margins_and_c_download(page, tmp_path):
+    import zipfile
+
+    from smithpred.config import build, parse_document
+    from smithpred.config.analysis_report import margins_json
+    from smithpred.config.export_report import verified_export
+
+    page.fill("#dig-ts", "0.5")
+    page.click("#dig-run")
+    message = page.locator('.msg[data-for="Ts"]')
+    message.filter(has_text="below").wait_for(timeout=60_000)
+    assert message.text_content() == "Ts = 0.5: must be below the predictor delay T̂d = 0.2 s"
+    page.fill("#dig-ts", "0.01")
+    page.click("#dig-run")
+    page.wait_for_selector("#digital[data-state=fresh]:not([hidden])", timeout=60_000)
+    assert message.text_content() == ""
+    document = page.evaluate("JSON.parse(JSON.stringify(doc))")
+    v = verified_export(build(parse_document(document)), 0.01).verification
+    expected = {"sampled": margins_json(v.margins),
+                "continuous": margins_json(v.continuous_margins)}
+    cells = page.eval_on_selector_all(
+        "#digital-margins td", "tds => tds.map(td => [td.dataset.loop, td.dataset.key, "
+        "td.dataset.value])")
+    assert len(cells) == 12
+    for loop, key, text in cells:
+        want = expected[loop][key]
+        assert json.loads(text) == (pytest.approx(want, rel=1e-9) if want is not None else None)
+    assert page.get_attribute("#digital-verdict", "data-stable") == "true"
+    assert "sampled loop stable (exact" in page.text_content("#digital-verdict")
+    with page.expect_download(timeout=60_000) as info:
+        page.click("#dig-zip")
+    assert info.value.suggested_filename == "smithpred_controller.zip"
+    info.value.save_as(tmp_path / "c.zip")
+    names = zipfile.ZipFile(tmp_path / "c.zip").namelist()
+    assert {"smithpred_controller.c", "smithpred_controller.h", "verification.json"} <= set(names)
+    assert all("422" in e for e in page.errors), page.errors

@@ -266,6 +266,7 @@ function changed() {
   const now = performance.now();
   lastChange = now;
   document.getElementById("margins").dataset.state = "stale";
+  document.getElementById("digital").dataset.state = "stale";
   if (inflight) { if (pendingSince === null) pendingSince = now; return; }
   update(now);
 }
@@ -386,7 +387,7 @@ function responseFigure(res, title, withRef) {
     { x: res.t, y: res.y, name: "velocity y", line: { width: 1.6 } },
     { x: res.t, y: res.u, name: "torque u", xaxis: "x", yaxis: "y2", line: { width: 1.2 } },
   ];
-  if (withRef) traces.push({ x: [res.t[0], res.t[res.t.length - 1]], y: [1, 1], name: "reference",
+  if (withRef) traces.push({ x: [res.t[0], res.t[res.t.length - 1]], y: [1, 1], name: "reference", mode: "lines",
     line: { dash: "dash", color: "gray", width: 1 } });
   return [traces, {
     title: { text: title, font: { size: 13 }, x: 0.08, xanchor: "left" },
@@ -522,6 +523,92 @@ async function runRobustness() {
     ` (${rob.worst_member}): ${rob.all_stable ? "all stable" : "NOT all stable"}`;
 }
 
+// ------------------------------------------------------------------ digital controller
+function exportBody() {
+  return JSON.stringify({ arm: withoutSweeps(doc), Ts: numberOf("dig-ts"),
+    precision: document.getElementById("dig-precision").value });
+}
+async function exportRequest(url, label, read) {
+  // `smithpred export` on the server (seconds); an indeterminate bar meanwhile
+  const bar = document.getElementById("dig-progress");
+  const text = document.getElementById("dig-progress-label");
+  const msg = document.querySelector('.msg[data-for="Ts"]');
+  const err = document.getElementById("dig-error");
+  msg.textContent = "";
+  err.textContent = "";
+  document.getElementById("dig-ts").classList.remove("invalid");
+  bar.hidden = false;
+  text.textContent = `${label}…`;
+  try {
+    const r = await fetch(url, { method: "POST", headers: { "Content-Type": "application/json" },
+      body: exportBody() });
+    if (r.ok) return await read(r);
+    const data = await r.json();
+    for (const issue of data.issues || []) {
+      if (issue.path === "Ts") {
+        msg.textContent = issue.text;
+        document.getElementById("dig-ts").classList.add("invalid");
+      } else {
+        err.textContent += issue.text + "\n";
+      }
+    }
+    return null;
+  } finally {
+    bar.hidden = true;
+    text.textContent = "";
+  }
+}
+const DIGITAL_ROWS = [["gain_margin_lower", "GM lower"], ["gain_margin_upper", "GM upper"],
+  ["phase_margin_deg", "PM [deg]"], ["delay_margin_s", "DM [s]"], ["vector_margin", "VM"],
+  ["vector_margin_frequency", "  at ω [rad/s]"]];
+async function runDigital() {
+  const s = await exportRequest("/api/export", "verifying the sampled loop", (r) => r.json());
+  const box = document.getElementById("digital");
+  if (!s) { box.hidden = true; return; }
+  const body = box.querySelector("tbody");
+  body.innerHTML = "";
+  box.querySelector("thead tr").innerHTML =
+    `<th></th><th>sampled, Ts = ${s.Ts} s</th><th>continuous</th>`;
+  for (const [key, title] of DIGITAL_ROWS) {
+    const tr = document.createElement("tr");
+    const th = document.createElement("th");
+    th.textContent = title;
+    tr.appendChild(th);
+    for (const loop of ["sampled", "continuous"]) {
+      const td = document.createElement("td");
+      const v = s.margins[loop][key];
+      td.dataset.key = key;
+      td.dataset.loop = loop;
+      td.dataset.value = JSON.stringify(v);
+      td.textContent = fmt(v);
+      tr.appendChild(td);
+    }
+    body.appendChild(tr);
+  }
+  const verdict = document.getElementById("digital-verdict");
+  verdict.className = "verdict " + (s.stable ? "ok" : "bad");
+  verdict.dataset.stable = String(s.stable);
+  const dev = s.step_deviation.max_abs;
+  verdict.textContent = `sampled loop ${s.stable ? "stable" : "UNSTABLE"} (exact: spectral ` +
+    `radius ${s.spectral_radius.toPrecision(9)}); window N = ${s.window.N} samples + ` +
+    `f = ${fmt(s.window.f)}; step response within ${fmt(dev)} of the continuous loop` +
+    (s.aliasing.warning ? `; WARNING: π/Ts = ${fmt(s.aliasing.nyquist_frequency)} rad/s is ` +
+      `below the fastest mode of the inverse filter (${fmt(s.aliasing.fastest_inverse_mode)})`
+      : "");
+  box.dataset.state = "fresh";
+  box.hidden = false;
+}
+async function downloadC() {
+  const blob = await exportRequest("/api/export.zip", "writing the C controller", (r) => r.blob());
+  if (!blob) return;
+  const a = document.createElement("a");
+  a.href = URL.createObjectURL(blob);
+  a.download = "smithpred_controller.zip";
+  document.body.appendChild(a);
+  a.click();
+  a.remove();
+}
+
 // ------------------------------------------------------------------ URL state, download
 function encodeDoc(d) {
   const bytes = new TextEncoder().encode(JSON.stringify(d));
@@ -588,6 +675,8 @@ async function start() {
   }, PLOT_CONFIG);
   document.getElementById("vm-run").addEventListener("click", runVmMap);
   document.getElementById("rob-run").addEventListener("click", runRobustness);
+  document.getElementById("dig-run").addEventListener("click", runDigital);
+  document.getElementById("dig-zip").addEventListener("click", downloadC);
   changed();
 }
 start();
