@@ -196,6 +196,40 @@ def test_export_refusals_are_422_naming_the_option(client, example_document, opt
     assert any(i["text"].startswith(text) for i in r.json()["issues"]), r.json()
 
 
+def _quick_tune(doc, **tune):
+    doc["tune"] = {"objective": "load_step_iae", "maxiter": 1, "popsize": 3,
+                   "constraints": {"vector_margin": 0.5}} | tune
+    return doc
+
+
+def test_tune_answer_is_the_cli_json(client, small_document, tmp_path, monkeypatch, capsys):
+    doc = _quick_tune(small_document)
+    lines = [json.loads(line) for line in
+             client.post("/api/tune/stream", json={"arm": doc}).text.splitlines()]
+    progress = [line for line in lines if "progress" in line]
+    assert progress and all(0 < p["done"] <= p["total"] for p in progress)
+    api = lines[-1]["result"]
+    cli = _cli_json(tmp_path, monkeypatch, capsys, doc, "tune", "--out", "out")
+    assert api.pop("time_s") > 0 and cli.pop("time_s") > 0  # the only difference: run time
+    assert api == cli
+    assert api["kind"] == "constant_sinusoid" and set(api["parameters"]) >= {"a", "e", "f"}
+    tuned = tomllib.loads((tmp_path / "out" / "tuned.toml").read_text())
+    assert tuned["design"] == {"kind": "constant_sinusoid"} | {
+        k: api["parameters"][k] for k in ("a", "e", "f", "omega_d")}
+
+
+def test_tune_budget_is_bounded(client, small_document):
+    doc = _quick_tune(small_document, maxiter=30, family="corners")
+    r = client.post("/api/tune/stream", json={"arm": doc})
+    assert r.status_code == 422
+    assert [i["path"] for i in r.json()["issues"]] == ["tune.maxiter", "tune.family"]
+    assert r.json()["issues"][0]["text"].startswith("tune.maxiter = 30: must be <= 4 in the")
+    del doc["tune"]
+    r = client.post("/api/tune/stream", json={"arm": doc})
+    assert r.status_code == 422
+    assert r.json()["issues"][0]["text"] == "tune: missing: the [tune] table to run"
+
+
 def test_stream_reports_progress_then_the_analyze_answer(client, small_document):
     lines = [json.loads(line) for line in
              client.post("/api/analyze/stream", json={"arm": small_document}).text.splitlines()]

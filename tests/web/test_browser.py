@@ -182,3 +182,23 @@ def test_digital_controller_margins_and_c_download(page, tmp_path):
     names = zipfile.ZipFile(tmp_path / "c.zip").namelist()
     assert {"smithpred_controller.c", "smithpred_controller.h", "verification.json"} <= set(names)
     assert all("422" in e for e in page.errors), page.errors
+
+
+def test_quick_tune_and_apply(page):
+    page.fill("#tune-maxiter", "1")
+    page.fill("#tune-popsize", "3")
+    page.click("#tune-run")
+    page.wait_for_selector("#tune-apply:not([hidden])", timeout=60_000)
+    tuned = page.evaluate("tuned")
+    assert page.evaluate("doc.tune.maxiter") == 1
+    assert tuned["kind"] == page.evaluate("doc.design.kind") == "constant_sinusoid"
+    assert all(c["met"] for c in tuned["constraints"])
+    assert f"a = {tuned['parameters']['a']:.4g}" in page.text_content("#tune-result")
+    before = page.evaluate("window.smithpred.renders.length")
+    page.click("#tune-apply")
+    page.wait_for_function(f"window.smithpred.renders.length > {before}", timeout=60_000)
+    design = page.evaluate("doc.design")
+    assert design == {"kind": "constant_sinusoid", **{
+        k: tuned["parameters"][k] for k in ("a", "e", "f", "omega_d")}}
+    assert float(page.input_value('input[data-path="design.a"]')) == tuned["parameters"]["a"]
+    assert page.errors == []

@@ -4,7 +4,8 @@ Reads the ``[tune]`` table (:mod:`smithpred.config.tune`), runs the search with 
 stderr, and writes ``tuned.toml`` (the arm file with the tuned ``[design]``, and ``[filter]`` when
 ω_h was tuned: ``design``, ``simulate`` and ``analyze`` accept it as it is), ``tune.json``,
 ``pareto.png`` (objective against vector margin) and ``comparison.png`` (load-step and setpoint
-responses of the file's design and of the tuned one).
+responses of the file's design and of the tuned one). The tuning and its JSON are
+:mod:`smithpred.config.tune_report`'s, shared with the web API.
 """
 
 from __future__ import annotations
@@ -18,12 +19,10 @@ from typing import Any
 
 import numpy as np
 
-from ..config.analysis_report import _family_members
 from ..config.parse import parse_config
-from ..config.reader import ConfigError, Issue
-from ..config.schema import DESIGN_PARAMETERS
 from ..config.tune import tuned_design_text
-from .armfile import add_file_argument, check_out, load_setup, number_json, staged_out
+from ..config.tune_report import tune_arm, tune_report, tuned_parameters
+from .armfile import add_file_argument, check_out, load_setup, staged_out
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -54,14 +53,6 @@ class _Bar:
                   end="", file=sys.stderr, flush=True)
         if done >= total:
             print(file=sys.stderr, flush=True)
-
-
-def _tuned_parameters(kind: str, result: Any) -> dict[str, Any]:
-    if kind == "general":
-        d = result.design
-        return {"a": d.a, "system_type": d.system_type, "sinusoids": d.sinusoids,
-                "free_poles": d.free_poles}
-    return {k: result.parameters[k] for k in DESIGN_PARAMETERS[kind]}
 
 
 def _responses(setup: Any, controller: Any, H: Any):
@@ -120,71 +111,23 @@ def _figures(out: Path, setup: Any, result: Any, spec: Any) -> None:
     plt.close(fig)
 
 
-def report(setup: Any, result: Any, kind: str) -> dict[str, Any]:
-    m = result.margins
-    return {
-        "file": setup.config.source,
-        "kind": kind,
-        "objective": result.objective,
-        "objective_value": number_json(result.objective_value),
-        "parameters": {k: float(v) for k, v in result.parameters.items()},
-        "omega_h": number_json(result.omega_h),
-        "margins": {"vector_margin": number_json(m.vector_margin),
-                    "delay_margin_s": number_json(m.delay_margin_s),
-                    "phase_margin_deg": number_json(m.phase_margin_deg),
-                    "gain_margin_upper": number_json(m.gain_margin_upper),
-                    "stable": bool(m.stable)},
-        "constraints": [{"name": c.name, "value": number_json(c.value),
-                         "bound": number_json(c.bound), "met": bool(c.met)}
-                        for c in result.constraints],
-        "evaluations": result.evaluations,
-        "expensive_checks": sum(e.verified is not None for e in result.history),
-        "time_s": result.time_s,
-        "pareto": {"objective": [float(x) for x in result.pareto.objective],
-                   "vector_margin": [float(x) for x in result.pareto.vector_margin]},
-    }
-
-
 def run(args: argparse.Namespace) -> int:
-    import smithpred as sp
-
     bad = check_out(args.out, "tune")
     if bad:
         print(bad, file=sys.stderr)
         return 2
     setup = load_setup(args)
-    cfg = setup.config
-    spec = cfg.tune
-    if spec is None:
-        raise ConfigError(cfg.source, [Issue("tune", "missing (required by `smithpred tune`: a "
-                                             "[tune] table with bounds and constraints)")])
-    kind = spec.kind or cfg.design.kind
-    fixed = dict(spec.fixed)
-    if kind.endswith("sinusoid") and "omega_d" not in fixed:
-        w = getattr(cfg.design, "omega_d", None)
-        if w is not None:
-            fixed["omega_d"] = w
-    if kind == "general" and cfg.design.kind == "general":
-        fixed.setdefault("system_type", cfg.design.system_type)
-        fixed.setdefault("sinusoids", [(s.omega, s.multiplicity) for s in cfg.design.sinusoids])
-    c = cfg.controller
-    try:
-        family = None if spec.family is None else _family_members(setup, spec.family, None)
-        result = sp.tune(setup.model, kind, fixed=fixed, bounds=dict(spec.bounds),
-                         objective=spec.objective, constraints=dict(spec.constraints),
-                         family=family, K_hat=c.K_hat, Td_hat=c.Td_hat,
-                         eps=c.eps, seed=spec.seed, maxiter=spec.maxiter, popsize=spec.popsize,
-                         progress=_Bar())
-    except sp.errors.SmithPredError as exc:
-        raise ConfigError(cfg.source, [Issue("tune", str(exc))]) from None
+    spec = setup.config.tune
+    tuned = tune_arm(setup, progress=_Bar())
+    result, kind = tuned.result, tuned.kind
     text = Path(args.file).read_text(encoding="utf-8")
-    tuned = tuned_design_text(text, kind, _tuned_parameters(kind, result),
-                              result.omega_h if spec.objective == "setpoint_settling" else None)
-    parse_config(tuned, "tuned.toml")  # the written file must be a valid arm file
-    rep = report(setup, result, kind)
+    text = tuned_design_text(text, kind, tuned_parameters(kind, result),
+                             result.omega_h if spec.objective == "setpoint_settling" else None)
+    parse_config(text, "tuned.toml")  # the written file must be a valid arm file
+    rep = tune_report(setup, tuned)
     out = args.out
     with staged_out(out) as tmp:
-        (tmp / "tuned.toml").write_text(tuned, encoding="utf-8")
+        (tmp / "tuned.toml").write_text(text, encoding="utf-8")
         (tmp / "tune.json").write_text(json.dumps(rep, indent=2) + "\n", encoding="utf-8")
         _figures(tmp, setup, result, spec)
     if args.json:

@@ -50,10 +50,11 @@ from ..config.simulation_report import (
     simulate_runs,
     simulation_report,
 )
+from ..config.tune_report import tune_arm, tune_report
 from ..errors import InvalidParameterError, SmithPredError
 from .live import live_report
 
-__all__ = ["MAX_BODY_BYTES", "SOURCE", "WORKERS", "create_app"]
+__all__ = ["MAX_BODY_BYTES", "SOURCE", "TUNE_BUDGET", "WORKERS", "create_app"]
 
 #: Largest request body accepted (bytes).
 MAX_BODY_BYTES = 256 * 1024
@@ -61,6 +62,9 @@ MAX_BODY_BYTES = 256 * 1024
 WORKERS = 2
 #: The name an API document goes by in answers: the file name its download gets.
 SOURCE = "arm.toml"
+#: The largest ``[tune]`` budget the designer runs (seconds, not the minutes of a full
+#: ``smithpred tune``): maxiter, popsize, and no family larger than one at a time.
+TUNE_BUDGET = {"maxiter": 4, "popsize": 6}
 
 _STATIC = Path(__file__).with_name("static")
 _ASSETS = {"app.js": "text/javascript", "style.css": "text/css"}
@@ -167,6 +171,30 @@ def _analyze(document: Any, progress: Any = None) -> Any:
 def _live(document: Any) -> Any:
     setup = _setup(document)
     return _computed("simulation", lambda: live_report(setup))
+
+
+def _tune_setup(document: Any) -> ArmSetup:
+    """The arm of a tuning request, refused unless its ``[tune]`` is within
+    :data:`TUNE_BUDGET`."""
+    setup = _setup(document)
+    spec = setup.config.tune
+    if spec is None:
+        raise ConfigError(SOURCE, [Issue("tune", "missing: the [tune] table to run")])
+    more = "in the designer (a quick tune; run `smithpred tune` for more)"
+    issues = [Issue(f"tune.{key}", f"must be <= {most} {more}", getattr(spec, key))
+              for key, most in TUNE_BUDGET.items() if getattr(spec, key) > most]
+    if spec.family not in (None, "one_at_a_time"):
+        issues.append(Issue("tune.family", f"must be one_at_a_time or absent {more}",
+                            spec.family))
+    if issues:
+        raise ConfigError(SOURCE, issues)
+    return setup
+
+
+def _tune(document: Any, progress: Any = None) -> Any:
+    """``smithpred tune --json`` of the document."""
+    setup = _tune_setup(document)
+    return tune_report(setup, tune_arm(setup, None if progress is None else progress("tuning")))
 
 
 def _export_options(options: dict[str, Any]) -> tuple[float, str]:
@@ -330,13 +358,30 @@ def create_app(document: Any, allowed_hosts: list[str] | None = None) -> FastAPI
             return _error(exc.status, exc.issues)
         except ConfigError as exc:
             return _error(422, exc.issues)
-        return StreamingResponse(_stream(document, slots), media_type="application/x-ndjson")
+        return StreamingResponse(_stream(_analyze, document, slots),
+                                 media_type="application/x-ndjson")
+
+    @app.post("/api/tune/stream")
+    async def tune_stream(request: Request) -> Response:
+        """``smithpred tune --json`` of the document's ``[tune]`` (within
+        :data:`TUNE_BUDGET`) as NDJSON, like ``/api/analyze/stream``."""
+        try:
+            document = await _document(request)
+            _tune_setup(document)
+        except _BadRequest as exc:
+            return _error(exc.status, exc.issues)
+        except ConfigError as exc:
+            return _error(422, exc.issues)
+        return StreamingResponse(_stream(_tune, document, slots),
+                                 media_type="application/x-ndjson")
 
     return app
 
 
-def _stream(document: Any, slots: threading.BoundedSemaphore) -> Iterator[str]:
-    """Run :func:`_analyze` in a worker thread and yield its progress, then its answer."""
+def _stream(compute: Callable[[Any, Any], Any], document: Any,
+            slots: threading.BoundedSemaphore) -> Iterator[str]:
+    """Run ``compute(document, progress)`` in a worker thread and yield its progress, then its
+    answer."""
     lines: queue.Queue[dict[str, Any] | None] = queue.Queue()
 
     def progress(label: str) -> Callable[[int, int], None]:
@@ -345,7 +390,7 @@ def _stream(document: Any, slots: threading.BoundedSemaphore) -> Iterator[str]:
     def work() -> None:
         try:
             with slots:
-                lines.put({"result": finite_json(_analyze(document, progress))})
+                lines.put({"result": finite_json(compute(document, progress))})
         except ConfigError as exc:
             lines.put({"error": "invalid arm document", "issues": _issues_json(exc.issues)})
         finally:

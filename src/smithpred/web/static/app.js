@@ -432,15 +432,15 @@ async function drawLive() {
 }
 
 // ------------------------------------------------------------------ on demand (streamed)
-async function streamAnalyze(d, label) {
-  const bar = document.getElementById("progress");
-  const text = document.getElementById("progress-label");
-  const err = document.getElementById("ondemand-error");
+async function streamAnalyze(d, label, where = "", url = "/api/analyze/stream") {
+  const bar = document.getElementById(where ? `${where}-progress` : "progress");
+  const text = document.getElementById(where ? `${where}-progress-label` : "progress-label");
+  const err = document.getElementById(where ? `${where}-error` : "ondemand-error");
   err.textContent = "";
   bar.hidden = false;
   bar.value = 0;
   text.textContent = `${label}…`;
-  const r = await fetch("/api/analyze/stream", { method: "POST",
+  const r = await fetch(url, { method: "POST",
     headers: { "Content-Type": "application/json" }, body: JSON.stringify({ arm: d }) });
   if (!r.ok) {
     const data = await r.json();
@@ -521,6 +521,48 @@ async function runRobustness() {
   box.textContent = `±${rel} % (${family}): ${rob.members} plants, ${rob.stable} stable (exact), ` +
     `${rob.small_gain} meet |Δm| < 1/|T0| (3.6); worst max|Δm·T0| = ${fmt(rob.worst_peak)}` +
     ` (${rob.worst_member}): ${rob.all_stable ? "all stable" : "NOT all stable"}`;
+}
+
+// ------------------------------------------------------------------ quick tune
+let tuned = null;
+async function runTune() {
+  const vm = numberOf("tune-vm");
+  const dm = numberOf("tune-dm");
+  const constraints = {};
+  if (vm !== undefined) constraints.vector_margin = vm;
+  if (dm !== undefined) constraints.delay_margin_s = dm;
+  // the [tune] table of the arm file: `smithpred tune` of the downloaded file does the same
+  doc.tune = { ...(doc.tune || {}), objective: document.getElementById("tune-objective").value,
+    maxiter: numberOf("tune-maxiter"), popsize: numberOf("tune-popsize"), constraints };
+  if (doc.tune.kind === undefined || doc.tune.kind !== doc.design.kind) delete doc.tune.kind;
+  writeHash();
+  document.getElementById("tune-apply").hidden = true;
+  const box = document.getElementById("tune-result");
+  box.textContent = "";
+  tuned = await streamAnalyze(withoutSweeps(doc), "tuning", "tune", "/api/tune/stream");
+  if (!tuned) return;
+  const p = tuned.parameters;
+  const ok = tuned.constraints.every((c) => c.met);
+  box.className = "verdict " + (ok ? "ok" : "bad");
+  box.dataset.kind = tuned.kind;
+  box.textContent = `${tuned.kind}: ` + Object.keys(p).map((k) => `${k} = ${fmt(p[k])}`).join(", ") +
+    `; ${tuned.objective} = ${fmt(tuned.objective_value)}, VM ${fmt(tuned.margins.vector_margin)},` +
+    ` DM ${fmt(tuned.margins.delay_margin_s)} s` +
+    (tuned.omega_h !== null ? `, ω_h ${fmt(tuned.omega_h)}` : "") +
+    ` (${tuned.evaluations} evaluations, ${tuned.time_s.toFixed(1)} s)`;
+  document.getElementById("tune-apply").hidden = tuned.kind === "general";
+}
+function applyTune() {
+  // the tuned [design] (and [filter] when ω_h was tuned) into the controls
+  if (!tuned) return;
+  doc.design = { kind: tuned.kind };
+  for (const k of DESIGN_PARAMS[tuned.kind]) doc.design[k] = tuned.parameters[k];
+  if (tuned.objective === "setpoint_settling" && tuned.omega_h !== null) {
+    doc.filter = { omega_h: tuned.omega_h };
+  }
+  renderControls();
+  document.getElementById("tune-apply").hidden = true;
+  changed();
 }
 
 // ------------------------------------------------------------------ digital controller
@@ -676,6 +718,8 @@ async function start() {
   document.getElementById("vm-run").addEventListener("click", runVmMap);
   document.getElementById("rob-run").addEventListener("click", runRobustness);
   document.getElementById("dig-run").addEventListener("click", runDigital);
+  document.getElementById("tune-run").addEventListener("click", runTune);
+  document.getElementById("tune-apply").addEventListener("click", applyTune);
   document.getElementById("dig-zip").addEventListener("click", downloadC);
   changed();
 }
