@@ -43,6 +43,8 @@ const ROWS = [
   ["crossover_frequency", "  at ω [rad/s]"], ["delay_margin_s", "DM [s]"],
   ["vector_margin", "VM"], ["vector_margin_frequency", "  at ω [rad/s]"],
 ];
+// every axis of the live plots is given its type: Plotly would otherwise scan the data for dates
+// on each redraw
 const PLOT_CONFIG = { displaylogo: false, responsive: true };
 
 // what tests and the latency benchmark read
@@ -392,9 +394,9 @@ function responseFigure(res, title, withRef) {
   return [traces, {
     title: { text: title, font: { size: 13 }, x: 0.08, xanchor: "left" },
     margin: { l: 50, r: 10, t: 30, b: 35 },
-    yaxis: { domain: [0.55, 1], title: { text: "velocity" } },
-    yaxis2: { domain: [0, 0.45], title: { text: "torque" }, anchor: "x" },
-    xaxis: { title: { text: "t [s]" }, anchor: "y2" }, legend: { orientation: "h", y: 1.1, x: 1, xanchor: "right" },
+    yaxis: { type: "linear", domain: [0.55, 1], title: { text: "velocity" } },
+    yaxis2: { type: "linear", domain: [0, 0.45], title: { text: "torque" }, anchor: "x" },
+    xaxis: { type: "linear", title: { text: "t [s]" }, anchor: "y2" }, legend: { orientation: "h", y: 1.1, x: 1, xanchor: "right" },
     uirevision: title,
   }];
 }
@@ -422,8 +424,8 @@ async function drawLive() {
         name: "−1" },
     ], {
       title: { text: "Nyquist: G = P·Cv (true plant); red: vector-margin circle", font: { size: 13 } },
-      xaxis: { range: [-3, 1.5], title: { text: "Re" } },
-      yaxis: { range: [-2.5, 2.5], scaleanchor: "x", title: { text: "Im" } },
+      xaxis: { type: "linear", range: [-3, 1.5], title: { text: "Re" } },
+      yaxis: { type: "linear", range: [-2.5, 2.5], scaleanchor: "x", title: { text: "Im" } },
       shapes: nyquistShapes(), margin: { l: 50, r: 10, t: 30, b: 35 }, uirevision: "nyq",
       showlegend: false,
     }, PLOT_CONFIG),
