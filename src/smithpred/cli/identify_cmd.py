@@ -7,24 +7,30 @@ Reads a CSV with a header row: columns ``t,u,y`` (time s, torque, velocity; fitt
 the arm file (``[plant]`` = the fit, ``[plant.uncertainty]`` = the half-widths of the
 confidence intervals relative to the values, the design of 2.3.3 to start from) and
 ``fit.png`` (data against model) next to it. Nothing is written when the data are refused.
+Reading, fitting and the JSON are :mod:`smithpred.config.identify_report`'s, shared with the
+web API.
 """
 
 from __future__ import annotations
 
 import argparse
-import csv
 import sys
-import warnings
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from ..errors import InvalidParameterError, PoorFitWarning
-from .armfile import number_json, print_json
-
-#: Largest relative uncertainty an arm file accepts is below 1; wider intervals are capped here.
-CAP = 0.99
+from ..config.identify_report import (
+    FREQUENCY_COLUMNS,
+    TIME_COLUMNS,
+    csv_columns,
+    identified_arm_toml,
+    identify_columns,
+    identify_report,
+    relative_uncertainty,
+)
+from ..errors import InvalidParameterError
+from .armfile import print_json
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -51,90 +57,15 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def read_columns(path: Path, required: tuple[str, ...],
                  optional: tuple[str, ...] = ()) -> dict[str, np.ndarray]:
-    """The named numeric columns of a CSV with a header row; errors name the file, row, column."""
+    """The named numeric columns of a CSV file with a header row (:func:`csv_columns`)."""
     try:
-        with open(path, newline="", encoding="utf-8") as fh:
-            rows = list(csv.reader(fh))
+        text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise InvalidParameterError("data", str(path), f"cannot be read ({exc.strerror})") \
             from exc
     except UnicodeDecodeError as exc:
         raise InvalidParameterError("data", str(path), "must be a UTF-8 text CSV file") from exc
-    rows = [r for r in rows if r and any(c.strip() for c in r)]
-    if not rows:
-        raise InvalidParameterError("data", str(path), "is empty: expected a header row "
-                                    f"{','.join(required)} and data rows")
-    header = [c.strip().lower() for c in rows[0]]
-    missing = [c for c in required if c not in header]
-    if missing:
-        raise InvalidParameterError(
-            f"{path} header", ",".join(rows[0]),
-            f"must name the columns {','.join(required)} (missing: {', '.join(missing)})")
-    out: dict[str, np.ndarray] = {}
-    for name in (*required, *(c for c in optional if c in header)):
-        j = header.index(name)
-        values = []
-        for i, row in enumerate(rows[1:], start=2):
-            try:
-                values.append(float(row[j]))
-            except (IndexError, ValueError) as exc:
-                cell = row[j] if j < len(row) else "(missing)"
-                raise InvalidParameterError(
-                    f"{path} row {i}, column {name!r}", cell, "must be a number") from exc
-        out[name] = np.array(values)
-    if len(rows) < 3:
-        raise InvalidParameterError("data", str(path), "holds fewer than 2 data rows")
-    return out
-
-
-def _arm_toml(fit: Any, rel: dict[str, float], source: str, level: float) -> str:
-    arm = fit.arm
-    eps = min(1e-3, 0.1 / arm.omega_max)
-    lines = [
-        f"# smithpred arm file identified from {source} (smithpred identify)",
-        f"# fit {fit.fit_percent:.2f} %, quality {fit.quality}"
-        + (f" ({'; '.join(fit.notes)})" if fit.notes else ""),
-        "# [plant] is the fit; [plant.uncertainty] the half-widths of the "
-        f"{100 * level:g} % confidence intervals relative to the values.",
-        "# The design is the thesis's 2.3.3 (section 3.1) to start from: edit it, then run",
-        "#   smithpred design / simulate / analyze on this file.",
-        "",
-        "[plant]",
-        f"K = {arm.K!r}",
-        f"Td = {arm.Td!r}",
-        f"omega0 = {arm.omega0!r}",
-        f"zeta0 = {arm.zeta0!r}",
-    ]
-    for m in arm.modes:
-        lines += ["", "[[plant.modes]]", f"omega_tilde = {m.omega_tilde!r}",
-                  f"zeta_tilde = {m.zeta_tilde!r}", f"omega = {m.omega!r}", f"zeta = {m.zeta!r}"]
-    lines += ["", "[plant.uncertainty]"]
-    lines += [f"{name} = {value!r}" for name, value in rel.items()]
-    lines += [
-        "", "[design]", 'kind = "constant_sinusoid"', "a = 1.0", "e = 2.0", "f = 3.0",
-        "omega_d = 1.5",
-        "", "[controller]", f"eps = {eps!r}", 'R0_hat = "plant"',
-        "", "[filter]", 'omega_h = "auto"',
-        "", "[analysis]",
-        f"frequencies = {{min = 0.01, max = {10 * arm.omega_max:.6g}, points = 600}}",
-        "", "[analysis.robustness]", 'families = ["one_at_a_time"]', "",
-    ]
-    return "\n".join(lines)
-
-
-def _relative(fit: Any, level: float) -> tuple[dict[str, float], list[str]]:
-    """``[plant.uncertainty]`` values, capped so that the arm file accepts them."""
-    values = fit.arm.parameters()
-    rel, capped = {}, []
-    for name, r in fit.relative_uncertainty(level).items():
-        cap = CAP
-        if name.startswith("zeta"):
-            cap = min(CAP, (1.0 - 1e-9) / values[name] - 1.0)
-        if not r <= cap:
-            capped.append(name)
-            r = cap
-        rel[name] = float(r)
-    return rel, capped
+    return csv_columns(text, str(path), required, optional)
 
 
 def _plot_frequency(path: Path, omega: np.ndarray, H: np.ndarray, fit: Any) -> None:
@@ -193,28 +124,7 @@ def _plot_time(path: Path, t: np.ndarray, y: np.ndarray, fit: Any) -> None:
     plt.close(fig)
 
 
-def report(fit: Any, rel: dict[str, float], capped: list[str], level: float,
-           files: dict[str, str]) -> dict[str, Any]:
-    """Everything the command prints, as a JSON-ready dict."""
-    ci = fit.ci(level)
-    values = fit.arm.parameters()
-    return {
-        "parameters": {name: {"value": values[name], "std": number_json(fit.std[name]),
-                              "ci": [ci[name].lower, ci[name].upper],
-                              "relative_uncertainty": rel[name]} for name in values},
-        "level": level,
-        "fit_percent": fit.fit_percent,
-        "noise_scale": fit.noise_scale,
-        "quality": fit.quality,
-        "notes": list(fit.notes),
-        "capped": capped,
-        "files": files,
-    }
-
-
 def run(args: argparse.Namespace) -> int:
-    import smithpred as sp
-
     out: Path = args.out
     if out.is_dir():
         print(f"smithpred identify: error: --out {out} is a directory; give a file name",
@@ -225,31 +135,18 @@ def run(args: argparse.Namespace) -> int:
               file=sys.stderr)
         return 2
     level = float(args.level)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", PoorFitWarning)
-        if args.frequency_response:
-            cols = read_columns(args.data, ("omega", "re", "im"), ("std",))
-            H = cols["re"] + 1j * cols["im"]
-            weights = 1.0 / cols["std"] if "std" in cols else None
-            fit = sp.identify_frequency_response(cols["omega"], H, n_modes=args.n_modes,
-                                                 weights=weights)
-        else:
-            cols = read_columns(args.data, ("t", "u", "y"))
-            fit = sp.identify_time_response(cols["t"], cols["u"], cols["y"],
-                                            n_modes=args.n_modes, periods=args.periods)
-    for w in caught:
-        if not issubclass(w.category, PoorFitWarning):
-            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
-    fit.ci(level)  # validates the level before anything is written
-    rel, capped = _relative(fit, level)
+    cols = read_columns(args.data, *(FREQUENCY_COLUMNS if args.frequency_response
+                                     else TIME_COLUMNS))
+    fit = identify_columns(cols, args.frequency_response, args.n_modes, args.periods)
+    rel, capped = relative_uncertainty(fit, level)  # validates the level before any writing
     png = out.parent / "fit.png"
     out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(_arm_toml(fit, rel, args.data.name, level), encoding="utf-8")
+    out.write_text(identified_arm_toml(fit, rel, args.data.name, level), encoding="utf-8")
     if args.frequency_response:
-        _plot_frequency(png, cols["omega"], H, fit)
+        _plot_frequency(png, cols["omega"], cols["re"] + 1j * cols["im"], fit)
     else:
         _plot_time(png, cols["t"], cols["y"], fit)
-    rep = report(fit, rel, capped, level, {"arm": str(out), "figure": str(png)})
+    rep = identify_report(fit, rel, capped, level, {"arm": str(out), "figure": str(png)})
     if args.json:
         print_json(rep)
         return 0
