@@ -230,6 +230,56 @@ def test_tune_budget_is_bounded(client, small_document):
     assert r.json()["issues"][0]["text"] == "tune: missing: the [tune] table to run"
 
 
+def _frequency_csv():
+    """A measured frequency response of the thesis arm (1 % complex noise) as CSV text."""
+    import numpy as np
+
+    import smithpred as sp
+
+    w = np.linspace(5.0, 250.0, 60)
+    P = sp.FlexibleArm.thesis().transfer_function().frequency_response(w)
+    noise = np.random.default_rng(3).standard_normal((2, w.size))
+    H = P + 0.01 * np.abs(P) / np.sqrt(2) * (noise[0] + 1j * noise[1])
+    return "omega,re,im\n" + "".join(f"{a},{b.real},{b.imag}\n"
+                                      for a, b in zip(w.tolist(), H.tolist(), strict=True))
+
+
+def test_identify_answer_is_the_cli_json(client, tmp_path, capsys):
+    text = _frequency_csv()
+    api = client.post("/api/identify", json={"csv": text, "name": "frf.csv",
+                                             "frequency_response": True, "n_modes": 1})
+    assert api.status_code == 200
+    (tmp_path / "frf.csv").write_text(text)
+    capsys.readouterr()
+    assert main(["identify", str(tmp_path / "frf.csv"), "--frequency-response", "--out",
+                 str(tmp_path / "arm.toml"), "--json"]) == 0
+    cli = json.loads(capsys.readouterr().out)
+    assert set(cli.pop("files")) == {"arm", "figure"} and api.json().pop("files") == {}
+    assert api.json() | {"files": {}} == cli | {"files": {}}
+    assert cli["quality"] == "good"
+    assert cli["parameters"]["Td"]["value"] == pytest.approx(0.2, rel=0.01)
+
+
+@pytest.mark.parametrize(("body", "text"), [
+    ({"csv": "a,b,c\n1,2,3\n"}, "data: data.csv header = 'a,b,c': must name the columns t,u,y"),
+    ({"csv": "t,u,y\n0,1,2\n0.1,x,3\n", "name": "run.csv"},
+     "data: run.csv row 3, column 'u' = 'x': must be a number"),
+    ({"csv": "t,u,y\n0,1,2\n", "n_modes": "two"}, "n_modes = two: must be an integer"),
+    ({"csv": 3}, 'the body must be {"csv": <CSV text>, "name": ...'),
+])
+def test_identify_refusals_are_422(client, body, text):
+    r = client.post("/api/identify", json=body)
+    assert r.status_code == 422
+    assert [i["text"] for i in r.json()["issues"]][0].startswith(text), r.json()
+
+
+def test_identify_upload_size_is_limited(client):
+    from smithpred.web.app import MAX_UPLOAD_BYTES
+
+    r = client.post("/api/identify", content=b"x" * (MAX_UPLOAD_BYTES + 1), headers=JSON)
+    assert r.status_code == 413
+
+
 def test_stream_reports_progress_then_the_analyze_answer(client, small_document):
     lines = [json.loads(line) for line in
              client.post("/api/analyze/stream", json={"arm": small_document}).text.splitlines()]

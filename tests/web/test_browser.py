@@ -184,6 +184,31 @@ def test_digital_controller_margins_and_c_download(page, tmp_path):
     assert all("422" in e for e in page.errors), page.errors
 
 
+def test_identify_an_upload_and_use_it_as_the_true_plant(page, tmp_path):
+    from .test_api import _frequency_csv
+
+    data = tmp_path / "frf.csv"
+    data.write_text(_frequency_csv())
+    page.set_input_files("#id-file", str(data))
+    page.select_option("#id-kind", "frequency")
+    page.click("#id-run")
+    page.wait_for_selector("#id-use:not([hidden])", timeout=60_000)
+    fit = page.evaluate("identified")
+    assert fit["quality"] == "good" and fit["files"] == {}
+    assert "quality good" in page.text_content("#id-result")
+    assert page.locator("#id-result tr[data-name]").count() == 8
+    before = page.evaluate("window.smithpred.renders.length")
+    page.click("#id-use")
+    page.wait_for_function(f"window.smithpred.renders.length > {before}", timeout=60_000)
+    p = {k: v["value"] for k, v in fit["parameters"].items()}
+    assert page.evaluate("doc.plant.true") == {
+        "K": p["K"], "Td": p["Td"], "omega0": p["omega0"], "zeta0": p["zeta0"],
+        "modes": [{"omega_tilde": p["omega_tilde1"], "zeta_tilde": p["zeta_tilde1"],
+                   "omega": p["omega1"], "zeta": p["zeta1"]}]}
+    assert float(page.input_value('input[data-path="plant.true.Td"]')) == p["Td"]
+    assert page.errors == []
+
+
 def test_quick_tune_and_apply(page):
     page.fill("#tune-maxiter", "1")
     page.fill("#tune-popsize", "3")

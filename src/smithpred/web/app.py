@@ -43,6 +43,14 @@ from ..config import ArmSetup, ConfigError, Issue, arm_toml, build, parse_docume
 from ..config.analysis_report import analyse, analysis_report
 from ..config.design_report import design_report
 from ..config.export_report import PRECISIONS, verified_export, write_export
+from ..config.identify_report import (
+    FREQUENCY_COLUMNS,
+    TIME_COLUMNS,
+    csv_columns,
+    identify_columns,
+    identify_report,
+    relative_uncertainty,
+)
 from ..config.jsonout import finite_json
 from ..config.simulation_report import (
     closed_loop,
@@ -54,10 +62,13 @@ from ..config.tune_report import tune_arm, tune_report
 from ..errors import InvalidParameterError, SmithPredError
 from .live import live_report
 
-__all__ = ["MAX_BODY_BYTES", "SOURCE", "TUNE_BUDGET", "WORKERS", "create_app"]
+__all__ = ["MAX_BODY_BYTES", "MAX_UPLOAD_BYTES", "SOURCE", "TUNE_BUDGET", "WORKERS",
+           "create_app"]
 
 #: Largest request body accepted (bytes).
 MAX_BODY_BYTES = 256 * 1024
+#: Largest body of ``/api/identify`` (a measurement CSV), bytes.
+MAX_UPLOAD_BYTES = 4 * 1024 * 1024
 #: Computations run at once (the others wait their turn).
 WORKERS = 2
 #: The name an API document goes by in answers: the file name its download gets.
@@ -94,24 +105,29 @@ def _error(status: int, issues: list[Issue] | tuple[Issue, ...]) -> JSONResponse
                          "issues": _issues_json(issues)}, status_code=status)
 
 
-async def _document(request: Request, options: tuple[str, ...] = ()) -> Any:
-    """The ``arm`` of a ``{"arm": {...}}`` body (size-limited, parsed without eval); with
-    ``options``, the pair (arm, the body's other keys, each one of ``options``)."""
+async def _payload(request: Request, limit: int = MAX_BODY_BYTES) -> Any:
+    """The JSON body of a request (at most ``limit`` bytes, parsed without eval)."""
     kind = request.headers.get("content-type", "").split(";")[0].strip().lower()
     if kind != "application/json":  # also makes a browser ask before a cross-site request
         raise _BadRequest(415, [Issue("", "the body must be application/json")])
     declared = request.headers.get("content-length")
-    if declared is not None and (not declared.isdigit() or int(declared) > MAX_BODY_BYTES):
-        raise _BadRequest(413, [Issue("", f"request body over {MAX_BODY_BYTES} bytes")])
+    if declared is not None and (not declared.isdigit() or int(declared) > limit):
+        raise _BadRequest(413, [Issue("", f"request body over {limit} bytes")])
     body = bytearray()
     async for chunk in request.stream():
         body += chunk
-        if len(body) > MAX_BODY_BYTES:
-            raise _BadRequest(413, [Issue("", f"request body over {MAX_BODY_BYTES} bytes")])
+        if len(body) > limit:
+            raise _BadRequest(413, [Issue("", f"request body over {limit} bytes")])
     try:
-        payload = json.loads(body)
+        return json.loads(body)
     except (ValueError, RecursionError):
         raise _BadRequest(422, [Issue("", "the body is not valid JSON")]) from None
+
+
+async def _document(request: Request, options: tuple[str, ...] = ()) -> Any:
+    """The ``arm`` of a ``{"arm": {...}}`` body; with ``options``, the pair (arm, the body's
+    other keys, each one of ``options``)."""
+    payload = await _payload(request)
     if not isinstance(payload, dict) or "arm" not in payload or not set(payload) <= {
             "arm", *options}:
         shape = ", ".join(['"arm": <arm document>', *(f'"{k}": ...' for k in options)])
@@ -195,6 +211,45 @@ def _tune(document: Any, progress: Any = None) -> Any:
     """``smithpred tune --json`` of the document."""
     setup = _tune_setup(document)
     return tune_report(setup, tune_arm(setup, None if progress is None else progress("tuning")))
+
+
+_IDENTIFY_KEYS = ("csv", "name", "frequency_response", "n_modes", "periods", "level")
+
+
+def _identify(payload: Any) -> Any:
+    """``smithpred identify --json`` of an uploaded CSV (nothing written: ``files`` empty).
+
+    ``payload``: ``{"csv": text, "name": file name, "frequency_response": bool, "n_modes": int,
+    "periods": int or null, "level": float}`` (all but ``csv`` optional, defaults as the CLI's).
+    """
+    if not isinstance(payload, dict) or not isinstance(payload.get("csv"), str) or not set(
+            payload) <= set(_IDENTIFY_KEYS):
+        raise ConfigError(SOURCE, [Issue("", "the body must be {\"csv\": <CSV text>, "
+                                     + ", ".join(f'"{k}": ...' for k in _IDENTIFY_KEYS[1:])
+                                     + "}")])
+    name = payload.get("name", "data.csv")
+    frequency = payload.get("frequency_response", False)
+    n_modes = payload.get("n_modes", 1)
+    periods = payload.get("periods")
+    level = payload.get("level", 0.95)
+    issues = []
+    if not (isinstance(name, str) and 0 < len(name) <= 255 and name.isprintable()):
+        issues.append(Issue("name", "must be a file name (printable, at most 255 characters)",
+                            name))
+    if not isinstance(frequency, bool):
+        issues.append(Issue("frequency_response", "must be true or false", frequency))
+    for key, value in (("n_modes", n_modes), ("periods", periods)):
+        if value is not None and (isinstance(value, bool) or not isinstance(value, int)):
+            issues.append(Issue(key, "must be an integer", value))
+    if not isinstance(level, float | int) or isinstance(level, bool):
+        issues.append(Issue("level", "must be a number in (0, 1)", level))
+    if issues:
+        raise ConfigError(SOURCE, issues)
+    columns = FREQUENCY_COLUMNS if frequency else TIME_COLUMNS
+    cols = _computed("data", lambda: csv_columns(payload["csv"], name, *columns))
+    fit = _computed("data", lambda: identify_columns(cols, frequency, n_modes, periods))
+    rel, capped = _computed("level", lambda: relative_uncertainty(fit, float(level)))
+    return identify_report(fit, rel, capped, float(level), {})
 
 
 def _export_options(options: dict[str, Any]) -> tuple[float, str]:
@@ -333,6 +388,20 @@ def create_app(document: Any, allowed_hosts: list[str] | None = None) -> FastAPI
                             lambda data: Response(data, media_type="application/zip", headers={
                                 "Content-Disposition":
                                     'attachment; filename="smithpred_controller.zip"'}))
+
+    @app.post("/api/identify")
+    async def identify(request: Request) -> Response:
+        """``smithpred identify --json`` of an uploaded measurement CSV (see :func:`_identify`;
+        at most :data:`MAX_UPLOAD_BYTES`)."""
+        try:
+            payload = await _payload(request, MAX_UPLOAD_BYTES)
+            result = await anyio.to_thread.run_sync(bounded, _identify, payload)
+        except _BadRequest as exc:
+            return _error(exc.status, exc.issues)
+        except ConfigError as exc:
+            return JSONResponse({"error": "invalid measurements",
+                                 "issues": _issues_json(exc.issues)}, status_code=422)
+        return JSONResponse(finite_json(result))
 
     @app.post("/api/arm.toml")
     async def download(request: Request) -> Response:

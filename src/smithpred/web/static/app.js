@@ -525,6 +525,71 @@ async function runRobustness() {
     ` (${rob.worst_member}): ${rob.all_stable ? "all stable" : "NOT all stable"}`;
 }
 
+// ------------------------------------------------------------------ identification
+let identified = null;
+async function runIdentify() {
+  const file = document.getElementById("id-file").files[0];
+  const err = document.getElementById("id-error");
+  const box = document.getElementById("id-result");
+  err.textContent = "";
+  box.innerHTML = "";
+  identified = null;
+  document.getElementById("id-use").hidden = true;
+  if (!file) { err.textContent = "choose a measurement CSV first"; return; }
+  const body = { csv: await file.text(), name: file.name,
+    frequency_response: document.getElementById("id-kind").value === "frequency",
+    n_modes: numberOf("id-modes") };
+  const periods = numberOf("id-periods");
+  if (periods !== undefined) body.periods = periods;
+  const bar = document.getElementById("id-progress");
+  const label = document.getElementById("id-progress-label");
+  bar.hidden = false;
+  label.textContent = "fitting the arm…";
+  let r;
+  try {
+    r = await post("/api/identify", JSON.stringify(body));
+  } finally {
+    bar.hidden = true;
+    label.textContent = "";
+  }
+  if (!r.ok) {
+    err.textContent = r.data.issues ? r.data.issues.map((i) => i.text).join("\n")
+      : `server error ${r.status}`;
+    return;
+  }
+  identified = r.data;
+  const p = identified.parameters;
+  const head = document.createElement("div");
+  head.className = "verdict " + (identified.quality === "good" ? "ok" : "bad");
+  head.textContent = `fit ${identified.fit_percent.toFixed(2)} %, quality ${identified.quality}` +
+    (identified.notes.length ? ` (${identified.notes.join("; ")})` : "");
+  box.appendChild(head);
+  const table = document.createElement("table");
+  table.innerHTML = `<tr><th></th><th>value</th><th>${100 * identified.level} % interval</th></tr>`;
+  for (const [name, v] of Object.entries(p)) {
+    const tr = document.createElement("tr");
+    tr.dataset.name = name;
+    tr.dataset.value = JSON.stringify(v.value);
+    tr.innerHTML = `<th>${name}</th><td>${fmt(v.value)}</td><td>[${fmt(v.ci[0])}, ${fmt(v.ci[1])}]</td>`;
+    table.appendChild(tr);
+  }
+  box.appendChild(table);
+  document.getElementById("id-use").hidden = false;
+}
+function useIdentified() {
+  // the fit as [plant.true]: K, Td, the rigid mode and every flexible pair
+  if (!identified) return;
+  const v = (name) => identified.parameters[name].value;
+  const modes = [];
+  for (let k = 1; identified.parameters[`omega${k}`] !== undefined; k++) {
+    modes.push({ omega_tilde: v(`omega_tilde${k}`), zeta_tilde: v(`zeta_tilde${k}`),
+      omega: v(`omega${k}`), zeta: v(`zeta${k}`) });
+  }
+  doc.plant.true = { K: v("K"), Td: v("Td"), omega0: v("omega0"), zeta0: v("zeta0"), modes };
+  renderControls();
+  changed();
+}
+
 // ------------------------------------------------------------------ quick tune
 let tuned = null;
 async function runTune() {
@@ -721,6 +786,8 @@ async function start() {
   document.getElementById("rob-run").addEventListener("click", runRobustness);
   document.getElementById("dig-run").addEventListener("click", runDigital);
   document.getElementById("tune-run").addEventListener("click", runTune);
+  document.getElementById("id-run").addEventListener("click", runIdentify);
+  document.getElementById("id-use").addEventListener("click", useIdentified);
   document.getElementById("tune-apply").addEventListener("click", applyTune);
   document.getElementById("dig-zip").addEventListener("click", downloadC);
   changed();
