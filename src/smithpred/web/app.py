@@ -373,7 +373,8 @@ def create_app(document: Any, allowed_hosts: list[str] | None = None) -> FastAPI
 
     @app.post("/api/live")
     async def live(request: Request) -> Response:
-        return await answer(request, _live)
+        # live_report's numbers are finite or None already: no finite_json pass (~2 ms)
+        return await answer(request, _live, respond=JSONResponse)
 
     @app.post("/api/export")
     async def export(request: Request) -> Response:

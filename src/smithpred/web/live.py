@@ -44,6 +44,7 @@ def _series(x: Any, stride: int = 1) -> list[float | None]:
 def live_report(setup: ArmSetup) -> dict[str, Any]:
     """The live plots' data of an arm: a unit reference step and a unit load step (at t = 0)
     over ``[simulation]``'s horizon and step, and the frequency data on ``[analysis]``'s grid.
+    Every number is finite (a sample that is not is None): the answer is JSON as it is.
 
     Examples
     --------

@@ -385,23 +385,25 @@ function nyquistShapes() {
   return shapes;
 }
 function responseFigure(res, title, withRef) {
+  // no legend (a tenth of a redraw): the axis titles name velocity y and torque u, the title
+  // the dashed reference
   const traces = [
     { x: res.t, y: res.y, name: "velocity y", line: { width: 1.6 } },
-    { x: res.t, y: res.u, name: "torque u", xaxis: "x", yaxis: "y2", line: { width: 1.2 } },
+    { x: res.t, y: res.u, name: "torque u", xaxis: "x", yaxis: "y2", line: { width: 1.2, color: "#ff7f0e" } },
   ];
   if (withRef) traces.push({ x: [res.t[0], res.t[res.t.length - 1]], y: [1, 1], name: "reference", mode: "lines",
     line: { dash: "dash", color: "gray", width: 1 } });
   return [traces, {
     title: { text: title, font: { size: 13 }, x: 0.08, xanchor: "left" },
-    margin: { l: 50, r: 10, t: 30, b: 35 },
-    yaxis: { type: "linear", domain: [0.55, 1], title: { text: "velocity" } },
-    yaxis2: { type: "linear", domain: [0, 0.45], title: { text: "torque" }, anchor: "x" },
-    xaxis: { type: "linear", title: { text: "t [s]" }, anchor: "y2" }, legend: { orientation: "h", y: 1.1, x: 1, xanchor: "right" },
+    margin: { l: 50, r: 10, t: 30, b: 35 }, showlegend: false,
+    yaxis: { type: "linear", domain: [0.55, 1], title: { text: "velocity y" } },
+    yaxis2: { type: "linear", domain: [0, 0.45], title: { text: "torque u" }, anchor: "x" },
+    xaxis: { type: "linear", title: { text: "t [s]" }, anchor: "y2" },
     uirevision: title,
   }];
 }
 async function drawLive() {
-  const sp = responseFigure(live.responses.setpoint, "setpoint step", true);
+  const sp = responseFigure(live.responses.setpoint, "setpoint step (dashed: the reference)", true);
   const ld = responseFigure(live.responses.load, "load step (torque at the plant input)", false);
   const re = live.nyquist.re.map((x, i) => {
     const y = live.nyquist.im[i];
