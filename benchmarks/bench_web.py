@@ -156,7 +156,7 @@ def main() -> str:
         "|---|---|---|---|",
         f"| change → all four live plots redrawn (goal p95 ≤ 150 ms) | {stats(renders)} |",
         f"| of which: `/api/live` answered (fetch) | {stats(fetch)} |",
-        f"| of which: Plotly.react of the four plots | {stats(draw)} |",
+        f"| of which: Plotly.react of the four plots (one figure) | {stats(draw)} |",
         f"| change → exact margins table updated (asked for once the plots are drawn) | "
         f"{stats(margins)} |",
         f"| `/api/live` round trip alone (Python client) | {stats(api)} |",

@@ -42,8 +42,10 @@ def _cli(capsys, *argv):
 
 
 def test_page_loads_with_every_view_and_no_console_error(page):
-    for plot in ("setpoint", "load", "tyd", "nyquist"):
-        assert page.locator(f"#plot-{plot} .main-svg").count() > 0
+    # the four live plots: setpoint and load steps (velocity, torque), |T_yd|, Nyquist
+    for subplot in ("xy", "xy2", "x2y3", "x2y4", "x3y5", "x4y6"):
+        assert page.locator(f"#plot-live .cartesianlayer .subplot.{subplot}").count() == 1
+    assert page.locator("#plot-live .scatterlayer .trace").count() == 9
     assert page.locator("#margins td[data-key=stable]").first.text_content() == "stable"
     assert page.errors == []
 

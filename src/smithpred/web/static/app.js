@@ -372,66 +372,79 @@ function drawMargins(margins, unstable) {
     body.appendChild(tr);
   }
   vectorMargin = margins.true.vector_margin;
-  const nyq = document.getElementById("plot-nyquist");
-  if (nyq.data) Plotly.relayout(nyq, { shapes: nyquistShapes() });
+  const plot = document.getElementById("plot-live");
+  if (plot.data) Plotly.relayout(plot, { shapes: nyquistShapes() });
 }
 function nyquistShapes() {
-  const shapes = [{ type: "circle", xref: "x", yref: "y", x0: -1, y0: -1, x1: 1, y1: 1,
+  const circle = { type: "circle", xref: "x4", yref: "y6" };
+  const shapes = [{ ...circle, x0: -1, y0: -1, x1: 1, y1: 1,
     line: { color: "black", width: 1, dash: "dot" } }];
   if (vectorMargin !== null) {
-    shapes.push({ type: "circle", xref: "x", yref: "y", x0: -1 - vectorMargin, x1: -1 + vectorMargin,
+    shapes.push({ ...circle, x0: -1 - vectorMargin, x1: -1 + vectorMargin,
       y0: -vectorMargin, y1: vectorMargin, line: { color: "red", width: 1.2, dash: "dash" } });
   }
   return shapes;
 }
-function responseFigure(res, title, withRef) {
-  // no legend (a tenth of a redraw): the axis titles name velocity y and torque u, the title
-  // the dashed reference
-  const traces = [
-    { x: res.t, y: res.y, name: "velocity y", line: { width: 1.6 } },
-    { x: res.t, y: res.u, name: "torque u", xaxis: "x", yaxis: "y2", line: { width: 1.2, color: "#ff7f0e" } },
-  ];
-  if (withRef) traces.push({ x: [res.t[0], res.t[res.t.length - 1]], y: [1, 1], name: "reference", mode: "lines",
-    line: { dash: "dash", color: "gray", width: 1 } });
-  return [traces, {
-    title: { text: title, font: { size: 13 }, x: 0.08, xanchor: "left" },
-    margin: { l: 50, r: 10, t: 30, b: 35 }, showlegend: false,
-    yaxis: { type: "linear", domain: [0.55, 1], title: { text: "velocity y" } },
-    yaxis2: { type: "linear", domain: [0, 0.45], title: { text: "torque u" }, anchor: "x" },
-    xaxis: { type: "linear", title: { text: "t [s]" }, anchor: "y2" },
-    uirevision: title,
-  }];
+// The four live plots are one Plotly figure (a redraw costs Plotly about as much per figure as
+// per subplot): setpoint step (x, y, y2) and load step (x2, y3, y4) above, |T_yd(jω)| (x3, y5)
+// and the Nyquist curve (x4, y6) below. No legends: the axis and panel titles name the curves.
+const LEFT = [0, 0.45];
+const RIGHT = [0.55, 1];
+const TOP = [[0.81, 1], [0.58, 0.76]];  // velocity, torque
+const BOTTOM = [0, 0.39];
+function panelTitle(text, x, y) {
+  return { text, x, y, xref: "paper", yref: "paper", xanchor: "left", yanchor: "bottom",
+    showarrow: false, font: { size: 13 } };
+}
+function liveLayout() {
+  const lin = (extra) => ({ type: "linear", ...extra });
+  return {
+    showlegend: false, margin: { l: 55, r: 10, t: 24, b: 40 }, uirevision: "live",
+    xaxis: lin({ domain: LEFT, anchor: "y2", title: { text: "t [s]" } }),
+    yaxis: lin({ domain: TOP[0], anchor: "x", title: { text: "velocity y" } }),
+    yaxis2: lin({ domain: TOP[1], anchor: "x", title: { text: "torque u" } }),
+    xaxis2: lin({ domain: RIGHT, anchor: "y4", title: { text: "t [s]" } }),
+    yaxis3: lin({ domain: TOP[0], anchor: "x2", title: { text: "velocity y" } }),
+    yaxis4: lin({ domain: TOP[1], anchor: "x2", title: { text: "torque u" } }),
+    xaxis3: { type: "log", domain: LEFT, anchor: "y5", title: { text: "ω [rad/s]" } },
+    yaxis5: { type: "log", domain: BOTTOM, anchor: "x3" },
+    xaxis4: lin({ domain: RIGHT, anchor: "y6", range: [-3, 1.5], title: { text: "Re" } }),
+    yaxis6: lin({ domain: BOTTOM, anchor: "x4", range: [-2.5, 2.5], scaleanchor: "x4",
+      title: { text: "Im" } }),
+    shapes: nyquistShapes(),
+    annotations: [
+      panelTitle("setpoint step (dashed: the reference)", 0.02, 1),
+      panelTitle("load step (torque at the plant input)", 0.57, 1),
+      panelTitle("|T_yd(jω)|: load to velocity", 0.02, 0.42),
+      panelTitle("Nyquist: G = P·Cv (true plant); red: vector-margin circle", 0.57, 0.42),
+    ],
+  };
 }
 async function drawLive() {
-  const sp = responseFigure(live.responses.setpoint, "setpoint step (dashed: the reference)", true);
-  const ld = responseFigure(live.responses.load, "load step (torque at the plant input)", false);
+  const sp = live.responses.setpoint;
+  const ld = live.responses.load;
   const re = live.nyquist.re.map((x, i) => {
     const y = live.nyquist.im[i];
     return x === null || y === null || Math.hypot(x, y) > 1e3 ? null : x;
   });
   const im = live.nyquist.im.map((y, i) => (re[i] === null ? null : y));
-  await Promise.all([
-    Plotly.react("plot-setpoint", sp[0], sp[1], PLOT_CONFIG),
-    Plotly.react("plot-load", ld[0], ld[1], PLOT_CONFIG),
-    Plotly.react("plot-tyd", [{ x: live.omega, y: live.disturbance, name: "|T_yd|" }], {
-      title: { text: "|T_yd(jω)|: load to velocity", font: { size: 13 } },
-      xaxis: { type: "log", title: { text: "ω [rad/s]" } }, yaxis: { type: "log" },
-      margin: { l: 50, r: 10, t: 30, b: 35 }, uirevision: "tyd",
-    }, PLOT_CONFIG),
-    Plotly.react("plot-nyquist", [
-      { x: re, y: im, name: "G(jω)", line: { width: 1.4 } },
-      { x: re, y: im.map((y) => (y === null ? null : -y)), name: "G(−jω)",
-        line: { width: 0.8, dash: "dot", color: "#1f77b4" }, showlegend: false },
-      { x: [-1], y: [0], mode: "markers", marker: { symbol: "cross", color: "red", size: 9 },
-        name: "−1" },
-    ], {
-      title: { text: "Nyquist: G = P·Cv (true plant); red: vector-margin circle", font: { size: 13 } },
-      xaxis: { type: "linear", range: [-3, 1.5], title: { text: "Re" } },
-      yaxis: { type: "linear", range: [-2.5, 2.5], scaleanchor: "x", title: { text: "Im" } },
-      shapes: nyquistShapes(), margin: { l: 50, r: 10, t: 30, b: 35 }, uirevision: "nyq",
-      showlegend: false,
-    }, PLOT_CONFIG),
-  ]);
+  const Y = { line: { width: 1.6, color: "#1f77b4" } };
+  const U = { line: { width: 1.2, color: "#ff7f0e" } };
+  await Plotly.react("plot-live", [
+    { x: sp.t, y: sp.y, name: "velocity y", ...Y },
+    { x: sp.t, y: sp.u, name: "torque u", yaxis: "y2", ...U },
+    { x: [sp.t[0], sp.t[sp.t.length - 1]], y: [1, 1], name: "reference", mode: "lines",
+      line: { dash: "dash", color: "gray", width: 1 } },
+    { x: ld.t, y: ld.y, name: "velocity y", xaxis: "x2", yaxis: "y3", ...Y },
+    { x: ld.t, y: ld.u, name: "torque u", xaxis: "x2", yaxis: "y4", ...U },
+    { x: live.omega, y: live.disturbance, name: "|T_yd|", xaxis: "x3", yaxis: "y5",
+      line: { width: 1.4, color: "#1f77b4" } },
+    { x: re, y: im, name: "G(jω)", xaxis: "x4", yaxis: "y6", line: { width: 1.4, color: "#1f77b4" } },
+    { x: re, y: im.map((y) => (y === null ? null : -y)), name: "G(−jω)", xaxis: "x4",
+      yaxis: "y6", line: { width: 0.8, dash: "dot", color: "#1f77b4" } },
+    { x: [-1], y: [0], mode: "markers", marker: { symbol: "cross", color: "red", size: 9 },
+      name: "−1", xaxis: "x4", yaxis: "y6" },
+  ], liveLayout(), PLOT_CONFIG);
   document.body.dataset.rendered = String(window.smithpred.renders.length + 1);
 }
 
