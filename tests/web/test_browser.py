@@ -102,7 +102,7 @@ def test_download_round_trips_through_smithpred_design(page, tmp_path, capsys):
 
 def test_the_url_carries_the_design(page, browser):
     _fill(page, "plant.true.Td", 0.23)
-    assert "#arm=" in page.url
+    page.wait_for_function("location.hash === '#arm=' + encodeDoc(doc)", timeout=10_000)
     other = open_designer(browser, page.url, margins=False)
     try:
         assert other.input_value('input[data-path="plant.true.Td"]') == "0.23"

@@ -263,8 +263,13 @@ let marginsSeq = 0;
 
 let lastChange = null;
 
+let hashTimer = null;
+
 function changed() {
-  writeHash();
+  // the address bar follows the design once typing pauses: history.replaceState costs the
+  // browser enough CPU to slow the /api/live request it would otherwise run beside
+  clearTimeout(hashTimer);
+  hashTimer = setTimeout(writeHash, 600);
   const now = performance.now();
   lastChange = now;
   document.getElementById("margins").dataset.state = "stale";
@@ -745,6 +750,7 @@ function decodeDoc(text) {
   return JSON.parse(new TextDecoder().decode(Uint8Array.from(s, (c) => c.charCodeAt(0))));
 }
 function writeHash() {
+  clearTimeout(hashTimer);
   history.replaceState(null, "", `#arm=${encodeDoc(doc)}`);
 }
 async function download() {
