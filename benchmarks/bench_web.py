@@ -161,6 +161,10 @@ def main() -> str:
         f"{stats(margins)} |",
         f"| `/api/live` round trip alone (Python client) | {stats(api)} |",
         "",
+        "The next change is typed as soon as the margins are in; the page writes the address "
+        "bar 0.6 s after typing pauses, so not within these runs. The server runs in the "
+        "benchmark's process, beside Playwright's client.",
+        "",
         f"Goal {'met' if p95 <= 150 else 'NOT met'} (p95 {p95:.0f} ms). Without the designer "
         f"(edit the file, rerun `smithpred simulate` and `smithpred analyze` without the "
         f"sweeps): {cli:.1f} s per change. Yardstick: `margins(P·Cv)` took {t_margins:.0f} ms "
