@@ -370,6 +370,7 @@ def test_loopback_server_answers_only_loopback_host_names(start_document):
 def test_only_the_fixed_assets_are_served(client):
     assert client.get("/static/plotly.min.js").status_code == 200
     assert client.get("/static/app.js").status_code == 200
+    assert client.get("/static/ondemand.js").status_code == 200
     for path in ("/static/app.py", "/static/..%2fapp.py", "/static/index.html"):
         assert client.get(path).status_code == 404
     assert "<script src=\"/static/plotly.min.js\">" in client.get("/").text

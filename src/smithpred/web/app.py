@@ -78,7 +78,8 @@ SOURCE = "arm.toml"
 TUNE_BUDGET = {"maxiter": 4, "popsize": 6}
 
 _STATIC = Path(__file__).with_name("static")
-_ASSETS = {"app.js": "text/javascript", "style.css": "text/css"}
+_ASSETS = {"app.js": "text/javascript", "ondemand.js": "text/javascript",
+           "style.css": "text/css"}
 
 
 class _BadRequest(Exception):
