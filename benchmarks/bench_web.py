@@ -156,10 +156,14 @@ def main() -> str:
         "|---|---|---|---|",
         f"| change → all four live plots redrawn (goal p95 ≤ 150 ms) | {stats(renders)} |",
         f"| of which: `/api/live` answered (fetch) | {stats(fetch)} |",
-        f"| of which: Plotly.react of the four plots | {stats(draw)} |",
+        f"| of which: Plotly.react of the four plots (one figure) | {stats(draw)} |",
         f"| change → exact margins table updated (asked for once the plots are drawn) | "
         f"{stats(margins)} |",
         f"| `/api/live` round trip alone (Python client) | {stats(api)} |",
+        "",
+        "The next change is typed as soon as the margins are in; the page writes the address "
+        "bar 0.6 s after typing pauses, so not within these runs. The server runs in the "
+        "benchmark's process, beside Playwright's client.",
         "",
         f"Goal {'met' if p95 <= 150 else 'NOT met'} (p95 {p95:.0f} ms). Without the designer "
         f"(edit the file, rerun `smithpred simulate` and `smithpred analyze` without the "

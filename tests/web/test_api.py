@@ -132,6 +132,154 @@ def test_live_data_matches_the_simulation(client, small_document):
     assert len(live["nyquist"]["re"]) == len(live["omega"]) == 200
 
 
+def test_live_frequency_data_is_the_loop_gain_and_disturbance_transfer(client, small_document):
+    """G(jω) and |T_yd(jω)| of ``/api/live`` (pointwise from P and Cv) against the state-space
+    systems of :func:`smithpred.loop_gain` and :func:`smithpred.disturbance_magnitude`."""
+    import numpy as np
+
+    import smithpred as sp
+    from smithpred.config import build, parse_document
+
+    small_document["plant"]["true"]["K"] = 24.0
+    live = client.post("/api/live", json={"arm": small_document}).json()
+    setup = build(parse_document(small_document))
+    w = np.array(live["omega"])
+    g = sp.loop_gain(setup.true_plant, setup.controller).frequency_response(w)
+    tyd = sp.disturbance_magnitude(setup.true_plant, setup.controller, w)
+    got = np.array(live["nyquist"]["re"]) + 1j * np.array(live["nyquist"]["im"])
+    np.testing.assert_allclose(got, g, rtol=1e-9, atol=0)
+    np.testing.assert_allclose(live["disturbance"], tyd, rtol=1e-9, atol=0)
+    loop = sp.velocity_loop(setup.true_plant, setup.controller, H=setup.H)
+    t = np.array(live["responses"]["load"]["t"])
+    ref = sp.step_response(loop, t, input="d")
+    np.testing.assert_allclose(live["responses"]["load"]["y"], ref.output("y"), atol=1e-6)
+
+
+def test_export_answer_and_zip_are_the_cli_export(client, small_document, tmp_path,
+                                                  monkeypatch, capsys):
+    import io
+    import tempfile
+    import zipfile
+
+    scratch = tmp_path / "scratch"
+    scratch.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(scratch))
+    body = {"arm": small_document, "Ts": 0.01, "precision": "float"}
+    api = client.post("/api/export", json=body)
+    assert api.status_code == 200
+    cli = _cli_json(tmp_path, monkeypatch, capsys, small_document, "export", "--Ts", "0.01",
+                    "--precision", "float", "--out", "c")
+    assert api.json() == cli
+    assert cli["stable"] and cli["margins"]["sampled"]["vector_margin"] > 0.5
+    r = client.post("/api/export.zip", json=body)
+    assert r.status_code == 200 and r.headers["content-type"] == "application/zip"
+    assert 'filename="smithpred_controller.zip"' in r.headers["content-disposition"]
+    archive = zipfile.ZipFile(io.BytesIO(r.content))
+    assert sorted(archive.namelist()) == sorted([*cli["files"], "verification.json"])
+    assert json.loads(archive.read("verification.json")) == cli
+    for name in cli["files"]:
+        assert archive.read(name) == (tmp_path / "c" / name).read_bytes(), name
+    assert list(scratch.iterdir()) == []  # the server's temporary directory is gone
+
+
+@pytest.mark.parametrize(("options", "text"), [
+    ({}, "Ts: required: the sample time (s)"),
+    ({"Ts": "abc"}, "Ts = abc: must be a real number, not a string"),
+    ({"Ts": -0.01}, "Ts = -0.01: must be finite and > 0"),
+    ({"Ts": 0.5}, "Ts = 0.5: must be below the predictor delay T̂d = 0.2 s"),
+    ({"Ts": 0.01, "precision": "quad"}, "precision = quad: must be one of ['double', 'float']"),
+    ({"Ts": 0.01, "N": 3}, 'the body must be {"arm": <arm document>, "Ts": ..., "precision"'),
+])
+def test_export_refusals_are_422_naming_the_option(client, example_document, options, text):
+    r = client.post("/api/export", json={"arm": example_document, **options})
+    assert r.status_code == 422
+    assert any(i["text"].startswith(text) for i in r.json()["issues"]), r.json()
+
+
+def _quick_tune(doc, **tune):
+    doc["tune"] = {"objective": "load_step_iae", "maxiter": 1, "popsize": 3,
+                   "constraints": {"vector_margin": 0.5}} | tune
+    return doc
+
+
+def test_tune_answer_is_the_cli_json(client, small_document, tmp_path, monkeypatch, capsys):
+    doc = _quick_tune(small_document)
+    lines = [json.loads(line) for line in
+             client.post("/api/tune/stream", json={"arm": doc}).text.splitlines()]
+    progress = [line for line in lines if "progress" in line]
+    assert progress and all(0 < p["done"] <= p["total"] for p in progress)
+    api = lines[-1]["result"]
+    cli = _cli_json(tmp_path, monkeypatch, capsys, doc, "tune", "--out", "out")
+    assert api.pop("time_s") > 0 and cli.pop("time_s") > 0  # the only difference: run time
+    assert api == cli
+    assert api["kind"] == "constant_sinusoid" and set(api["parameters"]) >= {"a", "e", "f"}
+    tuned = tomllib.loads((tmp_path / "out" / "tuned.toml").read_text())
+    assert tuned["design"] == {"kind": "constant_sinusoid"} | {
+        k: api["parameters"][k] for k in ("a", "e", "f", "omega_d")}
+
+
+def test_tune_budget_is_bounded(client, small_document):
+    doc = _quick_tune(small_document, maxiter=30, family="corners")
+    r = client.post("/api/tune/stream", json={"arm": doc})
+    assert r.status_code == 422
+    assert [i["path"] for i in r.json()["issues"]] == ["tune.maxiter", "tune.family"]
+    assert r.json()["issues"][0]["text"].startswith("tune.maxiter = 30: must be <= 4 in the")
+    del doc["tune"]
+    r = client.post("/api/tune/stream", json={"arm": doc})
+    assert r.status_code == 422
+    assert r.json()["issues"][0]["text"] == "tune: missing: the [tune] table to run"
+
+
+def _frequency_csv():
+    """A measured frequency response of the thesis arm (1 % complex noise) as CSV text."""
+    import numpy as np
+
+    import smithpred as sp
+
+    w = np.linspace(5.0, 250.0, 60)
+    P = sp.FlexibleArm.thesis().transfer_function().frequency_response(w)
+    noise = np.random.default_rng(3).standard_normal((2, w.size))
+    H = P + 0.01 * np.abs(P) / np.sqrt(2) * (noise[0] + 1j * noise[1])
+    return "omega,re,im\n" + "".join(f"{a},{b.real},{b.imag}\n"
+                                      for a, b in zip(w.tolist(), H.tolist(), strict=True))
+
+
+def test_identify_answer_is_the_cli_json(client, tmp_path, capsys):
+    text = _frequency_csv()
+    api = client.post("/api/identify", json={"csv": text, "name": "frf.csv",
+                                             "frequency_response": True, "n_modes": 1})
+    assert api.status_code == 200
+    (tmp_path / "frf.csv").write_text(text)
+    capsys.readouterr()
+    assert main(["identify", str(tmp_path / "frf.csv"), "--frequency-response", "--out",
+                 str(tmp_path / "arm.toml"), "--json"]) == 0
+    cli = json.loads(capsys.readouterr().out)
+    assert set(cli.pop("files")) == {"arm", "figure"} and api.json().pop("files") == {}
+    assert api.json() | {"files": {}} == cli | {"files": {}}
+    assert cli["quality"] == "good"
+    assert cli["parameters"]["Td"]["value"] == pytest.approx(0.2, rel=0.01)
+
+
+@pytest.mark.parametrize(("body", "text"), [
+    ({"csv": "a,b,c\n1,2,3\n"}, "data: data.csv header = 'a,b,c': must name the columns t,u,y"),
+    ({"csv": "t,u,y\n0,1,2\n0.1,x,3\n", "name": "run.csv"},
+     "data: run.csv row 3, column 'u' = 'x': must be a number"),
+    ({"csv": "t,u,y\n0,1,2\n", "n_modes": "two"}, "n_modes = two: must be an integer"),
+    ({"csv": 3}, 'the body must be {"csv": <CSV text>, "name": ...'),
+])
+def test_identify_refusals_are_422(client, body, text):
+    r = client.post("/api/identify", json=body)
+    assert r.status_code == 422
+    assert [i["text"] for i in r.json()["issues"]][0].startswith(text), r.json()
+
+
+def test_identify_upload_size_is_limited(client):
+    from smithpred.web.app import MAX_UPLOAD_BYTES
+
+    r = client.post("/api/identify", content=b"x" * (MAX_UPLOAD_BYTES + 1), headers=JSON)
+    assert r.status_code == 413
+
+
 def test_stream_reports_progress_then_the_analyze_answer(client, small_document):
     lines = [json.loads(line) for line in
              client.post("/api/analyze/stream", json={"arm": small_document}).text.splitlines()]
@@ -222,6 +370,7 @@ def test_loopback_server_answers_only_loopback_host_names(start_document):
 def test_only_the_fixed_assets_are_served(client):
     assert client.get("/static/plotly.min.js").status_code == 200
     assert client.get("/static/app.js").status_code == 200
+    assert client.get("/static/ondemand.js").status_code == 200
     for path in ("/static/app.py", "/static/..%2fapp.py", "/static/index.html"):
         assert client.get(path).status_code == 404
     assert "<script src=\"/static/plotly.min.js\">" in client.get("/").text

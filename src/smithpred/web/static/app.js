@@ -43,6 +43,8 @@ const ROWS = [
   ["crossover_frequency", "  at ω [rad/s]"], ["delay_margin_s", "DM [s]"],
   ["vector_margin", "VM"], ["vector_margin_frequency", "  at ω [rad/s]"],
 ];
+// every axis of the live plots is given its type: Plotly would otherwise scan the data for dates
+// on each redraw
 const PLOT_CONFIG = { displaylogo: false, responsive: true };
 
 // what tests and the latency benchmark read
@@ -261,11 +263,17 @@ let marginsSeq = 0;
 
 let lastChange = null;
 
+let hashTimer = null;
+
 function changed() {
-  writeHash();
+  // the address bar follows the design once typing pauses: history.replaceState costs the
+  // browser enough CPU to slow the /api/live request it would otherwise run beside
+  clearTimeout(hashTimer);
+  hashTimer = setTimeout(writeHash, 600);
   const now = performance.now();
   lastChange = now;
   document.getElementById("margins").dataset.state = "stale";
+  document.getElementById("digital").dataset.state = "stale";
   if (inflight) { if (pendingSince === null) pendingSince = now; return; }
   update(now);
 }
@@ -308,7 +316,7 @@ async function updateMargins() {
   if (seq !== marginsSeq) return;
   const table = document.getElementById("margins");
   if (!r.ok) { table.dataset.state = "invalid"; return; }
-  drawMargins(r.data.margins);
+  drawMargins(r.data.margins, r.data.unstable);
   table.dataset.state = "fresh";
   window.smithpred.margins.push(performance.now() - since);
   window.smithpred.marginsUpdates += 1;
@@ -329,9 +337,23 @@ function fmt(v) {
   if (typeof v === "boolean") return v ? "stable" : "UNSTABLE";
   return Number(v).toPrecision(4);
 }
-function drawMargins(margins) {
+function drawMargins(margins, unstable) {
+  // as `smithpred analyze`: the exact UNSTABLE verdict first, the margins of an unstable loop
+  // marked "!" (they measure the distance to instability of a stable loop only)
   const loops = Object.keys(margins);
   const table = document.getElementById("margins");
+  const verdicts = document.getElementById("unstable");
+  verdicts.innerHTML = "";
+  for (const [loop, message] of Object.entries(unstable || {})) {
+    const li = document.createElement("li");
+    li.dataset.loop = loop;
+    li.textContent = `${loop} plant: ${message}`;
+    verdicts.appendChild(li);
+  }
+  const meaningless = loops.filter((l) => !margins[l].meaningful);
+  const note = document.getElementById("meaningless");
+  note.textContent = meaningless.length ? `! meaningless: the loop with the ${meaningless.join(" and ")}` +
+    " plant is UNSTABLE (margins measure the distance to instability of a stable loop)" : "";
   table.querySelector("thead tr").innerHTML =
     "<th></th>" + loops.map((l) => `<th>${l} plant</th>`).join("");
   const body = table.querySelector("tbody");
@@ -349,162 +371,86 @@ function drawMargins(margins) {
       td.dataset.value = JSON.stringify(v);
       td.textContent = fmt(v);
       if (key === "stable") td.className = v ? "ok" : "bad";
+      else if (!margins[loop].meaningful) { td.textContent += " !"; td.className = "meaningless"; }
       tr.appendChild(td);
     }
     body.appendChild(tr);
   }
   vectorMargin = margins.true.vector_margin;
-  const nyq = document.getElementById("plot-nyquist");
-  if (nyq.data) Plotly.relayout(nyq, { shapes: nyquistShapes() });
+  const plot = document.getElementById("plot-live");
+  if (plot.data) Plotly.relayout(plot, { shapes: nyquistShapes() });
 }
 function nyquistShapes() {
-  const shapes = [{ type: "circle", xref: "x", yref: "y", x0: -1, y0: -1, x1: 1, y1: 1,
+  const circle = { type: "circle", xref: "x4", yref: "y6" };
+  const shapes = [{ ...circle, x0: -1, y0: -1, x1: 1, y1: 1,
     line: { color: "black", width: 1, dash: "dot" } }];
   if (vectorMargin !== null) {
-    shapes.push({ type: "circle", xref: "x", yref: "y", x0: -1 - vectorMargin, x1: -1 + vectorMargin,
+    shapes.push({ ...circle, x0: -1 - vectorMargin, x1: -1 + vectorMargin,
       y0: -vectorMargin, y1: vectorMargin, line: { color: "red", width: 1.2, dash: "dash" } });
   }
   return shapes;
 }
-function responseFigure(res, title, withRef) {
-  const traces = [
-    { x: res.t, y: res.y, name: "velocity y", line: { width: 1.6 } },
-    { x: res.t, y: res.u, name: "torque u", xaxis: "x", yaxis: "y2", line: { width: 1.2 } },
-  ];
-  if (withRef) traces.push({ x: [res.t[0], res.t[res.t.length - 1]], y: [1, 1], name: "reference",
-    line: { dash: "dash", color: "gray", width: 1 } });
-  return [traces, {
-    title: { text: title, font: { size: 13 }, x: 0.08, xanchor: "left" },
-    margin: { l: 50, r: 10, t: 30, b: 35 },
-    yaxis: { domain: [0.55, 1], title: { text: "velocity" } },
-    yaxis2: { domain: [0, 0.45], title: { text: "torque" }, anchor: "x" },
-    xaxis: { title: { text: "t [s]" }, anchor: "y2" }, legend: { orientation: "h", y: 1.1, x: 1, xanchor: "right" },
-    uirevision: title,
-  }];
+// The four live plots are one Plotly figure (a redraw costs Plotly about as much per figure as
+// per subplot): setpoint step (x, y, y2) and load step (x2, y3, y4) above, |T_yd(jω)| (x3, y5)
+// and the Nyquist curve (x4, y6) below. No legends: the axis and panel titles name the curves.
+const LEFT = [0, 0.45];
+const RIGHT = [0.55, 1];
+const TOP = [[0.81, 1], [0.58, 0.76]];  // velocity, torque
+const BOTTOM = [0, 0.39];
+function panelTitle(text, x, y) {
+  return { text, x, y, xref: "paper", yref: "paper", xanchor: "left", yanchor: "bottom",
+    showarrow: false, font: { size: 13 } };
+}
+function liveLayout() {
+  const lin = (extra) => ({ type: "linear", ...extra });
+  return {
+    showlegend: false, margin: { l: 55, r: 10, t: 24, b: 40 }, uirevision: "live",
+    xaxis: lin({ domain: LEFT, anchor: "y2", title: { text: "t [s]" } }),
+    yaxis: lin({ domain: TOP[0], anchor: "x", title: { text: "velocity y" } }),
+    yaxis2: lin({ domain: TOP[1], anchor: "x", title: { text: "torque u" } }),
+    xaxis2: lin({ domain: RIGHT, anchor: "y4", title: { text: "t [s]" } }),
+    yaxis3: lin({ domain: TOP[0], anchor: "x2", title: { text: "velocity y" } }),
+    yaxis4: lin({ domain: TOP[1], anchor: "x2", title: { text: "torque u" } }),
+    xaxis3: { type: "log", domain: LEFT, anchor: "y5", title: { text: "ω [rad/s]" } },
+    yaxis5: { type: "log", domain: BOTTOM, anchor: "x3" },
+    xaxis4: lin({ domain: RIGHT, anchor: "y6", range: [-3, 1.5], title: { text: "Re" } }),
+    yaxis6: lin({ domain: BOTTOM, anchor: "x4", range: [-2.5, 2.5], scaleanchor: "x4",
+      title: { text: "Im" } }),
+    shapes: nyquistShapes(),
+    annotations: [
+      panelTitle("setpoint step (dashed: the reference)", 0.02, 1),
+      panelTitle("load step (torque at the plant input)", 0.57, 1),
+      panelTitle("|T_yd(jω)|: load to velocity", 0.02, 0.42),
+      panelTitle("Nyquist: G = P·Cv (true plant); red: vector-margin circle", 0.57, 0.42),
+    ],
+  };
 }
 async function drawLive() {
-  const sp = responseFigure(live.responses.setpoint, "setpoint step", true);
-  const ld = responseFigure(live.responses.load, "load step (torque at the plant input)", false);
+  const sp = live.responses.setpoint;
+  const ld = live.responses.load;
   const re = live.nyquist.re.map((x, i) => {
     const y = live.nyquist.im[i];
     return x === null || y === null || Math.hypot(x, y) > 1e3 ? null : x;
   });
   const im = live.nyquist.im.map((y, i) => (re[i] === null ? null : y));
-  await Promise.all([
-    Plotly.react("plot-setpoint", sp[0], sp[1], PLOT_CONFIG),
-    Plotly.react("plot-load", ld[0], ld[1], PLOT_CONFIG),
-    Plotly.react("plot-tyd", [{ x: live.omega, y: live.disturbance, name: "|T_yd|" }], {
-      title: { text: "|T_yd(jω)|: load to velocity", font: { size: 13 } },
-      xaxis: { type: "log", title: { text: "ω [rad/s]" } }, yaxis: { type: "log" },
-      margin: { l: 50, r: 10, t: 30, b: 35 }, uirevision: "tyd",
-    }, PLOT_CONFIG),
-    Plotly.react("plot-nyquist", [
-      { x: re, y: im, name: "G(jω)", line: { width: 1.4 } },
-      { x: re, y: im.map((y) => (y === null ? null : -y)), name: "G(−jω)",
-        line: { width: 0.8, dash: "dot", color: "#1f77b4" }, showlegend: false },
-      { x: [-1], y: [0], mode: "markers", marker: { symbol: "cross", color: "red", size: 9 },
-        name: "−1" },
-    ], {
-      title: { text: "Nyquist: G = P·Cv (true plant); red: vector-margin circle", font: { size: 13 } },
-      xaxis: { range: [-3, 1.5], title: { text: "Re" } },
-      yaxis: { range: [-2.5, 2.5], scaleanchor: "x", title: { text: "Im" } },
-      shapes: nyquistShapes(), margin: { l: 50, r: 10, t: 30, b: 35 }, uirevision: "nyq",
-      showlegend: false,
-    }, PLOT_CONFIG),
-  ]);
+  const Y = { line: { width: 1.6, color: "#1f77b4" } };
+  const U = { line: { width: 1.2, color: "#ff7f0e" } };
+  await Plotly.react("plot-live", [
+    { x: sp.t, y: sp.y, name: "velocity y", ...Y },
+    { x: sp.t, y: sp.u, name: "torque u", yaxis: "y2", ...U },
+    { x: [sp.t[0], sp.t[sp.t.length - 1]], y: [1, 1], name: "reference", mode: "lines",
+      line: { dash: "dash", color: "gray", width: 1 } },
+    { x: ld.t, y: ld.y, name: "velocity y", xaxis: "x2", yaxis: "y3", ...Y },
+    { x: ld.t, y: ld.u, name: "torque u", xaxis: "x2", yaxis: "y4", ...U },
+    { x: live.omega, y: live.disturbance, name: "|T_yd|", xaxis: "x3", yaxis: "y5",
+      line: { width: 1.4, color: "#1f77b4" } },
+    { x: re, y: im, name: "G(jω)", xaxis: "x4", yaxis: "y6", line: { width: 1.4, color: "#1f77b4" } },
+    { x: re, y: im.map((y) => (y === null ? null : -y)), name: "G(−jω)", xaxis: "x4",
+      yaxis: "y6", line: { width: 0.8, dash: "dot", color: "#1f77b4" } },
+    { x: [-1], y: [0], mode: "markers", marker: { symbol: "cross", color: "red", size: 9 },
+      name: "−1", xaxis: "x4", yaxis: "y6" },
+  ], liveLayout(), PLOT_CONFIG);
   document.body.dataset.rendered = String(window.smithpred.renders.length + 1);
-}
-
-// ------------------------------------------------------------------ on demand (streamed)
-async function streamAnalyze(d, label) {
-  const bar = document.getElementById("progress");
-  const text = document.getElementById("progress-label");
-  const err = document.getElementById("ondemand-error");
-  err.textContent = "";
-  bar.hidden = false;
-  bar.value = 0;
-  text.textContent = `${label}…`;
-  const r = await fetch("/api/analyze/stream", { method: "POST",
-    headers: { "Content-Type": "application/json" }, body: JSON.stringify({ arm: d }) });
-  if (!r.ok) {
-    const data = await r.json();
-    bar.hidden = true;
-    text.textContent = "";
-    err.textContent = data.issues.map((i) => i.text).join("\n");
-    return null;
-  }
-  const reader = r.body.getReader();
-  const decoder = new TextDecoder();
-  let buffer = "";
-  let last = null;
-  for (;;) {
-    const { value, done } = await reader.read();
-    if (done) break;
-    buffer += decoder.decode(value, { stream: true });
-    let i;
-    while ((i = buffer.indexOf("\n")) >= 0) {
-      const line = JSON.parse(buffer.slice(0, i));
-      buffer = buffer.slice(i + 1);
-      if (line.progress !== undefined) {
-        bar.value = line.done / line.total;
-        text.textContent = `${line.progress}: ${line.done}/${line.total}`;
-      } else {
-        last = line;
-      }
-    }
-  }
-  bar.hidden = true;
-  text.textContent = "";
-  if (last && last.issues) { err.textContent = last.issues.map((i) => i.text).join("\n"); return null; }
-  return last && last.result;
-}
-function numberOf(id) { return parseInput(document.getElementById(id).value); }
-async function runVmMap() {
-  const c = doc.controller || {};
-  const Khat = c.K_hat ?? doc.plant.K;
-  const That = c.Td_hat ?? doc.plant.Td;
-  const n = numberOf("vm-n");
-  const [klo, khi, tlo, thi] = ["vm-k-lo", "vm-k-hi", "vm-td-lo", "vm-td-hi"].map(numberOf);
-  doc.analysis = doc.analysis || {};
-  doc.analysis.vm_map = {
-    K: { min: klo * Khat, max: khi * Khat, points: n },
-    Td: { min: That + tlo, max: That + thi, points: n },
-  };
-  writeHash();
-  const result = await streamAnalyze(withoutSweeps(doc, "vm_map"), "VM map");
-  if (!result || !result.vm_map) return;
-  const vm = result.vm_map;
-  const tk = trueValue("K");
-  const ttd = trueValue("Td");
-  await Plotly.react("plot-vm", [
-    { type: "heatmap", x: vm.Td.map((t) => t - That), y: vm.K.map((k) => k / Khat), z: vm.vm,
-      colorscale: "Viridis", colorbar: { title: { text: "VM" } }, hoverongaps: false },
-    { x: [ttd - That], y: [tk / Khat], mode: "markers", name: "true plant",
-      marker: { symbol: "star", size: 14, color: "white", line: { color: "black", width: 1 } } },
-  ], {
-    title: { text: `vector margin over (K/K̂, Td − T̂d): ${vm.stable_points}/${vm.points} stable (blank: unstable)`,
-      font: { size: 13 } },
-    xaxis: { title: { text: "Td − T̂d [s]" } }, yaxis: { title: { text: "K/K̂" } },
-    margin: { l: 50, r: 10, t: 30, b: 35 },
-  }, PLOT_CONFIG);
-  document.getElementById("plot-vm").dataset.points = String(vm.points);
-}
-async function runRobustness() {
-  const rel = numberOf("rob-rel");
-  const family = document.getElementById("rob-family").value;
-  doc.plant.uncertainty = { relative: typeof rel === "number" ? rel / 100 : rel };
-  doc.analysis = doc.analysis || {};
-  doc.analysis.robustness = { ...(doc.analysis.robustness || {}), families: [family] };
-  writeHash();
-  const result = await streamAnalyze(withoutSweeps(doc, "robustness"), family);
-  const box = document.getElementById("robustness");
-  if (!result) { box.textContent = ""; return; }
-  const rob = result.robustness[family];
-  box.className = "verdict " + (rob.all_stable ? "ok" : "bad");
-  box.dataset.allStable = String(rob.all_stable);
-  box.textContent = `±${rel} % (${family}): ${rob.members} plants, ${rob.stable} stable (exact), ` +
-    `${rob.small_gain} meet |Δm| < 1/|T0| (3.6); worst max|Δm·T0| = ${fmt(rob.worst_peak)}` +
-    ` (${rob.worst_member}): ${rob.all_stable ? "all stable" : "NOT all stable"}`;
 }
 
 // ------------------------------------------------------------------ URL state, download
@@ -519,6 +465,7 @@ function decodeDoc(text) {
   return JSON.parse(new TextDecoder().decode(Uint8Array.from(s, (c) => c.charCodeAt(0))));
 }
 function writeHash() {
+  clearTimeout(hashTimer);
   history.replaceState(null, "", `#arm=${encodeDoc(doc)}`);
 }
 async function download() {
@@ -573,6 +520,12 @@ async function start() {
   }, PLOT_CONFIG);
   document.getElementById("vm-run").addEventListener("click", runVmMap);
   document.getElementById("rob-run").addEventListener("click", runRobustness);
+  document.getElementById("dig-run").addEventListener("click", runDigital);
+  document.getElementById("tune-run").addEventListener("click", runTune);
+  document.getElementById("id-run").addEventListener("click", runIdentify);
+  document.getElementById("id-use").addEventListener("click", useIdentified);
+  document.getElementById("tune-apply").addEventListener("click", applyTune);
+  document.getElementById("dig-zip").addEventListener("click", downloadC);
   changed();
 }
 start();
