@@ -39,11 +39,13 @@ __all__ = [
 
 
 def _bd(*mats: np.ndarray) -> np.ndarray:
-    from scipy.linalg import block_diag  # lazily: scipy is not needed to import smithpred
-
-    rows = sum(m.shape[0] for m in mats)
-    cols = sum(m.shape[1] for m in mats)
-    return block_diag(*mats) if rows and cols else np.zeros((rows, cols))
+    """Block-diagonal matrix of 2-D blocks (empty blocks keep their rows or columns)."""
+    out = np.zeros((sum(m.shape[0] for m in mats), sum(m.shape[1] for m in mats)))
+    r = c = 0
+    for m in mats:
+        out[r:r + m.shape[0], c:c + m.shape[1]] = m
+        r, c = r + m.shape[0], c + m.shape[1]
+    return out
 
 
 def _systems(name: str, systems: Any) -> list[DelayLTI]:
