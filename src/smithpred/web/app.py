@@ -29,6 +29,7 @@ from pathlib import Path
 from typing import Any
 
 import anyio
+import orjson
 from fastapi import FastAPI, Request
 from fastapi.middleware.trustedhost import TrustedHostMiddleware
 from fastapi.responses import (
@@ -374,8 +375,11 @@ def create_app(document: Any, allowed_hosts: list[str] | None = None) -> FastAPI
 
     @app.post("/api/live")
     async def live(request: Request) -> Response:
-        # live_report's numbers are finite or None already: no finite_json pass (~2 ms)
-        return await answer(request, _live, respond=JSONResponse)
+        # live_report's numbers are finite or None already: no finite_json pass (~2 ms), and
+        # orjson writes its ~8000 numbers in 0.2 ms instead of json's 3.6 (same JSON text
+        # up to float formatting: both print the shortest repr that round-trips)
+        return await answer(request, _live, respond=lambda result: Response(
+            orjson.dumps(result), media_type="application/json"))
 
     @app.post("/api/export")
     async def export(request: Request) -> Response:

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -41,6 +42,19 @@ def _series(x: Any, stride: int = 1) -> list[float | None]:
     return [v if math.isfinite(v) else None for v in values]
 
 
+@lru_cache(maxsize=8)
+def _plant_data(true_plant: Any, omega: tuple[float, ...]) -> tuple[Any, np.ndarray]:
+    """The true plant's system and its response on the grid: a change of the controller (the
+    usual edit) leaves both as they were, so they are kept for the next requests (the arm is a
+    frozen value, equal arms hash equal)."""
+    from ..analysis.loops import plant_system
+
+    P = plant_system(true_plant)
+    p = P.frequency_response(np.array(omega))
+    p.setflags(write=False)
+    return P, p
+
+
 def live_report(setup: ArmSetup) -> dict[str, Any]:
     """The live plots' data of an arm: a unit reference step and a unit load step (at t = 0)
     over ``[simulation]``'s horizon and step, and the frequency data on ``[analysis]``'s grid.
@@ -55,12 +69,13 @@ def live_report(setup: ArmSetup) -> dict[str, Any]:
     >>> round(live["responses"]["setpoint"]["y"][-1], 3)   # type 1: no steady-state error
     1.0
     """
-    from ..analysis.loops import feedback_path, plant_system
+    from ..analysis.loops import feedback_path
     from ..design import velocity_loop
 
     cfg = setup.config
+    omega = np.asarray(cfg.analysis.frequencies)
     with arm_keys(cfg, "controller"):
-        P = plant_system(setup.true_plant)
+        P, p = _plant_data(setup.true_plant, tuple(omega.tolist()))
         loop = velocity_loop(P, setup.controller, H=setup.H)
         Cv = feedback_path(setup.controller)
     live_setup = replace(setup, config=replace(
@@ -72,9 +87,7 @@ def live_report(setup: ArmSetup) -> dict[str, Any]:
             "t": _series(res.t, stride), "y": _series(res.y, stride),
             "u": _series(res.u, stride), "metrics": res.metrics,
         }
-    omega = np.asarray(cfg.analysis.frequencies)
     with arm_keys(cfg, "analysis.frequencies"), np.errstate(all="ignore"):
-        p = P.frequency_response(omega)
         g = p * Cv.frequency_response(omega)
         tyd = np.abs(p / (1.0 + g))
     return {
