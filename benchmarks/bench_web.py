@@ -11,7 +11,6 @@ import socket
 import subprocess
 import sys
 import tempfile
-import threading
 import time
 import tomllib
 import urllib.request
@@ -25,18 +24,26 @@ ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-f
 CHANGES = 40
 
 
-def _server(app):
-    import uvicorn
-
+def _server() -> tuple[subprocess.Popen, str]:
+    """``smithpred serve --no-browser`` at the example arm, in its own process as a user runs
+    it (not beside Playwright's client in this one), on a free port."""
     with socket.socket() as probe:
         probe.bind(("127.0.0.1", 0))
         port = probe.getsockname()[1]
-    srv = uvicorn.Server(uvicorn.Config(app, host="127.0.0.1", port=port, log_level="warning"))
-    thread = threading.Thread(target=srv.run, daemon=True)
-    thread.start()
-    while not srv.started:
-        time.sleep(0.05)
-    return srv, thread, f"http://127.0.0.1:{port}"
+    exe = shutil.which("smithpred") or str(Path(sys.executable).with_name("smithpred"))
+    proc = subprocess.Popen([exe, "serve", "--no-browser", "--port", str(port)],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    url = f"http://127.0.0.1:{port}"
+    deadline = time.monotonic() + 60
+    while True:
+        try:
+            with urllib.request.urlopen(url + "/api/health", timeout=1):
+                return proc, url
+        except OSError:
+            if proc.poll() is not None or time.monotonic() > deadline:
+                proc.kill()
+                raise RuntimeError("smithpred serve did not start") from None
+            time.sleep(0.1)
 
 
 def _browser_latency(url: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -125,17 +132,16 @@ def main() -> str:
         print(text)
         return text
     from smithpred.config import EXAMPLE_TOML
-    from smithpred.web.app import create_app
 
     document = tomllib.loads(EXAMPLE_TOML)
-    srv, thread, url = _server(create_app(document))
+    proc, url = _server()
     load = os.getloadavg()[0]
     try:
         api = _api_round_trip(url, document)
         renders, margins, fetch, draw = _browser_latency(url)
     finally:
-        srv.should_exit = True
-        thread.join(timeout=10)
+        proc.terminate()
+        proc.wait(timeout=10)
     cli = _cli_round_trip(document)
     load = max(load, os.getloadavg()[0])
     t_margins = _margins_time(document)
@@ -162,8 +168,8 @@ def main() -> str:
         f"| `/api/live` round trip alone (Python client) | {stats(api)} |",
         "",
         "The next change is typed as soon as the margins are in; the page writes the address "
-        "bar 0.6 s after typing pauses, so not within these runs. The server runs in the "
-        "benchmark's process, beside Playwright's client.",
+        "bar 0.6 s after typing pauses, so not within these runs. The server is `smithpred "
+        "serve --no-browser` in its own process, as a user runs it.",
         "",
         f"Goal {'met' if p95 <= 150 else 'NOT met'} (p95 {p95:.0f} ms). Without the designer "
         f"(edit the file, rerun `smithpred simulate` and `smithpred analyze` without the "
