@@ -141,3 +141,21 @@ def test_not_a_system_is_a_type_error():
 def test_discrete_time_python_control_is_refused():
     with pytest.raises(InvalidSystemError, match="continuous"):
         sp.from_control(control.tf([1.0], [1.0, -0.5], 0.1))
+
+
+def test_matrices_are_private_copies_unless_they_are_another_systems():
+    # a read-only matrix owning its data (another DelayLTI's) is shared; anything the caller
+    # can still change (a writeable array, or a read-only view of one) is copied
+    base = np.array([[-1.0, 2.0], [0.0, -3.0]])
+    view = base.view()
+    view.setflags(write=False)
+    for given in (base, view):
+        G = sp.ss(given, np.ones((2, 1)), np.ones((1, 2)), 0.0)
+        base[0, 1] = 7.0
+        assert G.A[0, 1] == 2.0 and not G.A.flags.writeable
+        base[0, 1] = 2.0
+    import dataclasses
+
+    assert dataclasses.replace(G, output_names=("y",)).A is G.A
+    with pytest.raises(sp.errors.InvalidParameterError, match="finite"):
+        sp.ss(np.array([[np.nan]]), [[1.0]], [[1.0]], 0.0)

@@ -42,7 +42,7 @@ _CHUNK_BYTES = 2**27  # scratch memory of one chunk of evaluation points
 
 def _as_matrix(name: str, value: Any, shape: tuple[int, int]) -> np.ndarray:
     if type(value) is np.ndarray and value.dtype == np.float64 and value.shape == shape:
-        if not value.flags.writeable:
+        if not value.flags.writeable and value.flags.owndata:
             return value  # a matrix of another DelayLTI: validated, read-only, shared as it is
         if np.isfinite(value).all():  # the common case of real_array's checks, done directly
             arr = value.copy()
