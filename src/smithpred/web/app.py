@@ -102,8 +102,9 @@ def _issues_json(issues: list[Issue] | tuple[Issue, ...]) -> list[dict[str, Any]
             for i in issues]
 
 
-def _error(status: int, issues: list[Issue] | tuple[Issue, ...]) -> JSONResponse:
-    return JSONResponse({"error": "invalid arm document" if status == 422 else "bad request",
+def _error(status: int, issues: list[Issue] | tuple[Issue, ...],
+           invalid: str = "invalid arm document") -> JSONResponse:
+    return JSONResponse({"error": invalid if status == 422 else "bad request",
                          "issues": _issues_json(issues)}, status_code=status)
 
 
@@ -189,6 +190,24 @@ def _analyze(document: Any, progress: Any = None) -> Any:
 def _live(document: Any) -> Any:
     setup = _setup(document)
     return _computed("simulation", lambda: live_report(setup))
+
+
+def _arm_file(document: Any) -> str:
+    """The arm file of a valid document (its TOML text)."""
+    parse_document(document, SOURCE)
+    return arm_toml(document, SOURCE)
+
+
+def _valid(document: Any) -> Any:
+    """The document, once it is a valid arm (before a stream starts)."""
+    parse_document(document, SOURCE)
+    return document
+
+
+def _valid_tune(document: Any) -> Any:
+    """The document, once its arm and ``[tune]`` budget are valid (before a stream starts)."""
+    _tune_setup(document)
+    return document
 
 
 def _tune_setup(document: Any) -> ArmSetup:
@@ -327,14 +346,19 @@ def create_app(document: Any, allowed_hosts: list[str] | None = None) -> FastAPI
 
     async def answer(request: Request, compute: Callable[[Any], Any],
                      options: tuple[str, ...] = (),
-                     respond: Callable[[Any], Response] | None = None) -> Response:
+                     respond: Callable[[Any], Response] | None = None, *,
+                     read: Callable[[Request], Any] | None = None,
+                     invalid: str = "invalid arm document") -> Response:
+        """Read the body (``{"arm": ...}`` with ``options``, or ``read(request)``), compute in
+        a worker thread (at most WORKERS at once), answer JSON (or ``respond(result)``); a bad
+        body or document is the 4xx answer of its issues."""
         try:
-            document = await _document(request, options)
-            result = await anyio.to_thread.run_sync(bounded, compute, document)
+            body = await (read(request) if read else _document(request, options))
+            result = await anyio.to_thread.run_sync(bounded, compute, body)
         except _BadRequest as exc:
-            return _error(exc.status, exc.issues)
+            return _error(exc.status, exc.issues, invalid)
         except ConfigError as exc:
-            return _error(422, exc.issues)
+            return _error(422, exc.issues, invalid)
         return JSONResponse(finite_json(result)) if respond is None else respond(result)
 
     @app.get("/", include_in_schema=False)
@@ -399,56 +423,30 @@ def create_app(document: Any, allowed_hosts: list[str] | None = None) -> FastAPI
     async def identify(request: Request) -> Response:
         """``smithpred identify --json`` of an uploaded measurement CSV (see :func:`_identify`;
         at most :data:`MAX_UPLOAD_BYTES`)."""
-        try:
-            payload = await _payload(request, MAX_UPLOAD_BYTES)
-            result = await anyio.to_thread.run_sync(bounded, _identify, payload)
-        except _BadRequest as exc:
-            return _error(exc.status, exc.issues)
-        except ConfigError as exc:
-            return JSONResponse({"error": "invalid measurements",
-                                 "issues": _issues_json(exc.issues)}, status_code=422)
-        return JSONResponse(finite_json(result))
+        return await answer(request, _identify, read=lambda req: _payload(req, MAX_UPLOAD_BYTES),
+                            invalid="invalid measurements")
 
     @app.post("/api/arm.toml")
     async def download(request: Request) -> Response:
-        try:
-            document = await _document(request)
-            parse_document(document, SOURCE)
-            text = arm_toml(document, SOURCE)
-        except _BadRequest as exc:
-            return _error(exc.status, exc.issues)
-        except ConfigError as exc:
-            return _error(422, exc.issues)
-        return PlainTextResponse(text, media_type="application/toml", headers={
-            "Content-Disposition": 'attachment; filename="arm.toml"'})
+        return await answer(request, _arm_file, respond=lambda text: PlainTextResponse(
+            text, media_type="application/toml",
+            headers={"Content-Disposition": 'attachment; filename="arm.toml"'}))
+
+    def streamed(compute: Callable[[Any, Any], Any]) -> Callable[[Any], Response]:
+        return lambda document: StreamingResponse(_stream(compute, document, slots),
+                                                  media_type="application/x-ndjson")
 
     @app.post("/api/analyze/stream")
     async def analyze_stream(request: Request) -> Response:
         """``/api/analyze`` as NDJSON: ``{"progress": label, "done", "total"}`` lines, then
         ``{"result": ...}`` or ``{"error": ..., "issues": [...]}``."""
-        try:
-            document = await _document(request)
-            parse_document(document, SOURCE)
-        except _BadRequest as exc:
-            return _error(exc.status, exc.issues)
-        except ConfigError as exc:
-            return _error(422, exc.issues)
-        return StreamingResponse(_stream(_analyze, document, slots),
-                                 media_type="application/x-ndjson")
+        return await answer(request, _valid, respond=streamed(_analyze))
 
     @app.post("/api/tune/stream")
     async def tune_stream(request: Request) -> Response:
         """``smithpred tune --json`` of the document's ``[tune]`` (within
         :data:`TUNE_BUDGET`) as NDJSON, like ``/api/analyze/stream``."""
-        try:
-            document = await _document(request)
-            _tune_setup(document)
-        except _BadRequest as exc:
-            return _error(exc.status, exc.issues)
-        except ConfigError as exc:
-            return _error(422, exc.issues)
-        return StreamingResponse(_stream(_tune, document, slots),
-                                 media_type="application/x-ndjson")
+        return await answer(request, _valid_tune, respond=streamed(_tune))
 
     return app
 
