@@ -166,3 +166,17 @@ def test_sine_objective_and_torque_constraints():
     G = sp.loop_gain(ARM, cv).frequency_response(w)
     dense = np.max(np.abs(cv.Cv.frequency_response(w) / (1 + G)))
     assert dense <= checks["noise_to_torque"].value * (1 + 1e-9) <= 60.0 * (1 + 1e-9)
+
+
+def test_result_pickles_for_process_pools_and_saving(tuned):
+    import pickle
+
+    back = pickle.loads(pickle.dumps(tuned))
+    assert dict(back.parameters) == dict(tuned.parameters)
+    assert back.objective_value == tuned.objective_value
+    assert dict(back.design.coefficients) == dict(tuned.design.coefficients)
+    w = np.array([0.5, 2.0, 7.0])
+    G = [sp.loop_gain(ARM, r.controller).frequency_response(w) for r in (tuned, back)]
+    np.testing.assert_array_equal(G[0], G[1])
+    with pytest.raises(TypeError):
+        back.parameters["a"] = 0.0

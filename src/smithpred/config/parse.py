@@ -13,11 +13,11 @@ from __future__ import annotations
 import re
 import tomllib
 from pathlib import Path
-from types import MappingProxyType
 from typing import Any
 
 import numpy as np
 
+from .._frozen import FrozenMap
 from .reader import (
     NON_NEGATIVE,
     OPEN_UNIT,
@@ -248,7 +248,7 @@ def _uncertainty(plant_table: Table | None, plant: PlantSpec | None) -> Uncertai
     table = plant_table.table("uncertainty")
     rel_check = Check(lambda v: 0 <= v < 1, "must be in [0, 1) (a relative uncertainty)")
     if table is None:
-        return UncertaintySpec(MappingProxyType(dict.fromkeys(plant.parameter_names(), 0.0)))
+        return UncertaintySpec(FrozenMap(dict.fromkeys(plant.parameter_names(), 0.0)))
     default = table.number("relative", rel_check, required=False, default=0.0)
     nominal = plant.parameter_values()
     relative = {}
@@ -264,7 +264,7 @@ def _uncertainty(plant_table: Table | None, plant: PlantSpec | None) -> Uncertai
                 f"{name} would reach {nominal[name] * (1 + rel):g}; damping must stay in (0, 1)",
             )
     table.finish()
-    return UncertaintySpec(MappingProxyType(relative))
+    return UncertaintySpec(FrozenMap(relative))
 
 
 # -------------------------------------------------------------------------------------- design

@@ -25,9 +25,9 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
-from types import MappingProxyType
 from typing import Any
 
+from .._frozen import FrozenMap
 from ..tune.problem import CONSTRAINTS, KINDS, OBJECTIVES
 from .reader import NON_NEGATIVE, POSITIVE, Table, greater
 from .schema import FAMILIES
@@ -117,8 +117,8 @@ def parse_tune(table: Table | None) -> TuneSpec | None:
     constraints = _constraints(table.table("constraints"))
     table.finish()
     return TuneSpec(kind, objective or "load_step_iae", family, seed or 0,
-                    12 if maxiter is None else maxiter, popsize or 6, MappingProxyType(bounds),
-                    MappingProxyType(fixed), MappingProxyType(constraints))
+                    12 if maxiter is None else maxiter, popsize or 6, FrozenMap(bounds),
+                    FrozenMap(fixed), FrozenMap(constraints))
 
 
 def _toml_number(x: float) -> str:

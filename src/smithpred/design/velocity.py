@@ -16,12 +16,12 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
-from types import MappingProxyType
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .._checks import MAX_PHYSICAL, complex_array, integer, nonnegative, positive, real_array
+from .._frozen import FrozenMap
 from ..errors import IllConditionedError, InvalidParameterError
 from ..limits import Limits
 from ..lti import DelayLTI, delay, series, tf
@@ -113,7 +113,7 @@ class VelocityDesign:
     def __post_init__(self) -> None:
         if not isinstance(self.coefficients, Mapping):
             raise InvalidParameterError("coefficients", self.coefficients, "must be a mapping")
-        object.__setattr__(self, "coefficients", MappingProxyType(dict(self.coefficients)))
+        object.__setattr__(self, "coefficients", FrozenMap(dict(self.coefficients)))
         for name in ("free_poles", "closed_loop_poles", "T0_numerator", "T0_real_zeros"):
             check = real_array if name.startswith("T0") else complex_array
             arr = check(name, getattr(self, name), ndim=1)

@@ -21,12 +21,12 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
-from types import MappingProxyType
 from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
 from .._checks import real_number
+from .._frozen import FrozenMap
 from ..errors import InvalidParameterError
 from ..plant import FlexibleArm
 
@@ -161,5 +161,5 @@ def as_identification(**fields: Any) -> Identification:
     """Build an :class:`Identification`, freezing its arrays."""
     for key in ("covariance", "residuals"):
         fields[key].setflags(write=False)
-    fields["std"] = MappingProxyType(dict(fields["std"]))
+    fields["std"] = FrozenMap(dict(fields["std"]))
     return Identification(**fields)

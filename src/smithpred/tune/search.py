@@ -38,13 +38,13 @@ import math
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from types import MappingProxyType
 from typing import Any
 
 import numpy as np
 from scipy.optimize import differential_evolution, minimize
 
 from .. import limits as _limits
+from .._frozen import FrozenMap
 from ..analysis.loops import loop_gain
 from ..analysis.margins import Margins, margins
 from ..design import SmithPredictor, VelocityDesign
@@ -320,7 +320,7 @@ def tune(plant: Any, kind: str, *, fixed: Mapping[str, Any] | None = None,
 
 
 def _evaluation(problem: Problem, c: Candidate, ok: bool, ver: bool | None) -> Evaluation:
-    return Evaluation(MappingProxyType(problem.parameters(np.asarray(c.x))), c.objective,
+    return Evaluation(FrozenMap(problem.parameters(np.asarray(c.x))), c.objective,
                       c.values.get("vector_margin", math.nan), ok, ver)
 
 
@@ -350,7 +350,7 @@ def _finish(problem: Problem, c: Candidate, value: float, raw: list,
     if not all(k.met for k in checks):
         return None
     return TuneResult(
-        design=design, controller=cv, omega_h=omega_h, parameters=MappingProxyType(params),
+        design=design, controller=cv, omega_h=omega_h, parameters=FrozenMap(params),
         objective="callable" if callable(problem.objective) else str(problem.objective),
         objective_value=float(value), margins=m, constraints=tuple(checks), history=history,
         pareto=_pareto(problem, raw, history), evaluations=len(history),
