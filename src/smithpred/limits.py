@@ -4,7 +4,8 @@ Anything whose cost grows with a user's numbers (simulation horizons and steps, 
 vector-margin maps, plant families, Padé orders, design sizes) estimates its work and memory
 first and raises :class:`smithpred.errors.WorkLimitError` past a limit, instead of allocating
 without bound or running for hours. The limits are a frozen value passed explicitly
-(``limits=`` keyword, or an arm file's ``[limits]`` table); there is no global mutable setting.
+(``limits=`` keyword; the command line and the designer use the defaults); there is no global
+mutable setting.
 
 Examples
 --------
