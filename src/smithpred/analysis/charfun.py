@@ -152,20 +152,6 @@ class RetardedForm:
     thetas: np.ndarray
     mats: np.ndarray
 
-    def matrix(self, s: complex) -> np.ndarray:
-        """``T(s) = sI − A − Σ A_k e^(−sθ_k)``."""
-        t = s * np.eye(self.A.shape[0]) - self.A
-        if self.thetas.size:
-            t = t - np.tensordot(np.exp(-s * self.thetas), self.mats, axes=1)
-        return t
-
-    def derivative(self, s: complex) -> np.ndarray:
-        """``T'(s) = I + Σ θ_k A_k e^(−sθ_k)``."""
-        d = np.eye(self.A.shape[0], dtype=complex)
-        if self.thetas.size:
-            d = d + np.tensordot(self.thetas * np.exp(-s * self.thetas), self.mats, axes=1)
-        return d
-
 
 def retarded_form(sys: DelayLTI) -> RetardedForm:
     """Eliminate ``w``: ``w = Σ_k (Δ D22)^k Δ C2 x`` (a finite sum when ``|D22|`` is nilpotent).
