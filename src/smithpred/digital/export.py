@@ -286,6 +286,32 @@ static long double state_max(const {name}_state *s)
     return m;
 }}
 
+/* the sampled plant: y = start + CY x; advance stores the input u[k] and steps x with the
+ * delayed inputs u[k-NP] and u[k-NP-1] */
+static double plant_output(double start, const double x[PLANT_NX])
+{{
+    double y = start;
+    int i;
+    for (i = 0; i < PLANT_NX; ++i) y += CY[i] * x[i];
+    return y;
+}}
+
+static void plant_advance(double x[PLANT_NX], double ubuf[PLANT_NP + 2], int *head, double u)
+{{
+    double xn[PLANT_NX], a, b;
+    int i, j;
+    ubuf[*head] = u;
+    a = ubuf[(*head + 2) % (PLANT_NP + 2)];  /* u[k-NP] */
+    b = ubuf[(*head + 1) % (PLANT_NP + 2)];  /* u[k-NP-1] */
+    *head = (*head + 1) % (PLANT_NP + 2);
+    for (i = 0; i < PLANT_NX; ++i) {{
+        double acc = G0[i] * a + G1[i] * b;
+        for (j = 0; j < PLANT_NX; ++j) acc += PHI[i][j] * x[j];
+        xn[i] = acc;
+    }}
+    for (i = 0; i < PLANT_NX; ++i) x[i] = xn[i];
+}}
+
 /* closed = 0: replay (r, y) -> u; closed = 1: close the loop with the plant, adding the file's
  * measurement noise and load, and compare u with the Python closed loop. */
 static int run_vectors(const char *path, int closed, double tol)
@@ -293,9 +319,9 @@ static int run_vectors(const char *path, int closed, double tol)
     static double ubuf[PLANT_NP + 2];
     FILE *f = fopen(path, "r");
     char line[512];
-    double r, nz, load, yref, uref, err = 0.0, umax = 0.0, x[PLANT_NX], xn[PLANT_NX];
+    double r, nz, load, yref, uref, err = 0.0, umax = 0.0, x[PLANT_NX];
     long n = 0;
-    int i, j, head = 0;
+    int i, head = 0;
     {name}_state s;
     if (!f) {{ fprintf(stderr, "cannot open %s\\n", path); return 2; }}
     {name}_init(&s);
@@ -306,27 +332,12 @@ static int run_vectors(const char *path, int closed, double tol)
         double u, y = yref;
         if (sscanf(line, "%lf,%lf,%lf,%lf,%lf", &r, &nz, &load, &yref, &uref) != 5) break;
         y = yref;
-        if (closed) {{
-            y = nz;
-            for (i = 0; i < PLANT_NX; ++i) y += CY[i] * x[i];
-        }}
+        if (closed) y = plant_output(nz, x);
         u = (double){name}_step(&s, ({T})r, ({T})y);
         if (fabs(u - uref) > err) err = fabs(u - uref);
         if (fabs(uref) > umax) umax = fabs(uref);
         ++n;
-        if (closed) {{
-            double a, b;
-            ubuf[head] = u + load;
-            a = ubuf[(head + 2) % (PLANT_NP + 2)];
-            b = ubuf[(head + 1) % (PLANT_NP + 2)];
-            head = (head + 1) % (PLANT_NP + 2);
-            for (i = 0; i < PLANT_NX; ++i) {{
-                double acc = G0[i] * a + G1[i] * b;
-                for (j = 0; j < PLANT_NX; ++j) acc += PHI[i][j] * x[j];
-                xn[i] = acc;
-            }}
-            for (i = 0; i < PLANT_NX; ++i) x[i] = xn[i];
-        }}
+        if (closed) plant_advance(x, ubuf, &head, u + load);
     }}
     fclose(f);
     printf("steps=%ld max_abs_error=%.17g max_abs_u=%.17g relative=%.17g tolerance=%g\\n",
@@ -337,12 +348,12 @@ static int run_vectors(const char *path, int closed, double tol)
 static int run_closed(long steps, double amp)
 {{
     static double ubuf[PLANT_NP + 2];
-    double x[PLANT_NX], xn[PLANT_NX];
+    double x[PLANT_NX];
     const double rset = 1.0, bias = 0.3;
     long double err_first = 0.0L, err_last = 0.0L, umax = 0.0L, smax = 0.0L, exact = 0.0L;
     double ymean = 0.0;
     long k, nlast = 0, tenth = steps / 10;
-    int i, j, head = 0;
+    int i, head = 0;
     {name}_state s;
     {R}_state sr;
     {name}_init(&s);
@@ -350,9 +361,8 @@ static int run_closed(long steps, double amp)
     for (i = 0; i < PLANT_NX; ++i) x[i] = 0.0;
     for (i = 0; i < PLANT_NP + 2; ++i) ubuf[i] = 0.0;
     for (k = 0; k < steps; ++k) {{
-        double y = 0.0, ym, a, b;
+        double y = plant_output(0.0, x), ym;
         long double u, uref, e;
-        for (i = 0; i < PLANT_NX; ++i) y += CY[i] * x[i];
         ym = y + amp * noise();
         u = (long double){name}_step(&s, ({T})rset, ({T})ym);
         uref = {R}_step(&sr, (long double)rset, (long double)({T})ym);  /* the same input */
@@ -361,16 +371,7 @@ static int run_closed(long steps, double amp)
         if (k >= steps - tenth) {{ if (e > err_last) err_last = e; ymean += y; ++nlast; }}
         if (fabsl(uref) > umax) umax = fabsl(uref);
         if ((k & 1023) == 0 && state_max(&s) > smax) smax = state_max(&s);
-        ubuf[head] = (double)u + bias;           /* load bias at the plant input */
-        a = ubuf[(head + 2) % (PLANT_NP + 2)];  /* u[k-NP] */
-        b = ubuf[(head + 1) % (PLANT_NP + 2)];  /* u[k-NP-1] */
-        head = (head + 1) % (PLANT_NP + 2);
-        for (i = 0; i < PLANT_NX; ++i) {{
-            double acc = G0[i] * a + G1[i] * b;
-            for (j = 0; j < PLANT_NX; ++j) acc += PHI[i][j] * x[j];
-            xn[i] = acc;
-        }}
-        for (i = 0; i < PLANT_NX; ++i) x[i] = xn[i];
+        plant_advance(x, ubuf, &head, (double)u + bias);  /* load bias at the plant input */
     }}
     for (i = 0; i < {c.N + 1}; ++i)
         if (i != s.pos) exact += {window_value};
