@@ -183,7 +183,11 @@ def _simulate(document: Any) -> Any:
 
 
 def _analyze(document: Any, progress: Any = None) -> Any:
-    setup = _setup(document)
+    return _analysis_of(_setup(document), progress)
+
+
+def _analysis_of(setup: ArmSetup, progress: Any = None) -> Any:
+    """``smithpred analyze --json`` of a built arm."""
     return analysis_report(_computed("analysis", lambda: analyse(setup, progress)))
 
 
@@ -196,18 +200,6 @@ def _arm_file(document: Any) -> str:
     """The arm file of a valid document (its TOML text)."""
     parse_document(document, SOURCE)
     return arm_toml(document, SOURCE)
-
-
-def _valid(document: Any) -> Any:
-    """The document, once it is a valid arm (before a stream starts)."""
-    parse_document(document, SOURCE)
-    return document
-
-
-def _valid_tune(document: Any) -> Any:
-    """The document, once its arm and ``[tune]`` budget are valid (before a stream starts)."""
-    _tune_setup(document)
-    return document
 
 
 def _tune_setup(document: Any) -> ArmSetup:
@@ -228,9 +220,8 @@ def _tune_setup(document: Any) -> ArmSetup:
     return setup
 
 
-def _tune(document: Any, progress: Any = None) -> Any:
-    """``smithpred tune --json`` of the document."""
-    setup = _tune_setup(document)
+def _tune(setup: ArmSetup, progress: Any = None) -> Any:
+    """``smithpred tune --json`` of an arm checked by :func:`_tune_setup`."""
     return tune_report(setup, tune_arm(setup, None if progress is None else progress("tuning")))
 
 
@@ -433,28 +424,28 @@ def create_app(document: Any, allowed_hosts: list[str] | None = None) -> FastAPI
             headers={"Content-Disposition": 'attachment; filename="arm.toml"'}))
 
     def streamed(compute: Callable[[Any, Any], Any]) -> Callable[[Any], Response]:
-        return lambda document: StreamingResponse(_stream(compute, document, slots),
-                                                  media_type="application/x-ndjson")
+        return lambda setup: StreamingResponse(_stream(compute, setup, slots),
+                                               media_type="application/x-ndjson")
 
     @app.post("/api/analyze/stream")
     async def analyze_stream(request: Request) -> Response:
         """``/api/analyze`` as NDJSON: ``{"progress": label, "done", "total"}`` lines, then
         ``{"result": ...}`` or ``{"error": ..., "issues": [...]}``."""
-        return await answer(request, _valid, respond=streamed(_analyze))
+        return await answer(request, _setup, respond=streamed(_analysis_of))
 
     @app.post("/api/tune/stream")
     async def tune_stream(request: Request) -> Response:
         """``smithpred tune --json`` of the document's ``[tune]`` (within
         :data:`TUNE_BUDGET`) as NDJSON, like ``/api/analyze/stream``."""
-        return await answer(request, _valid_tune, respond=streamed(_tune))
+        return await answer(request, _tune_setup, respond=streamed(_tune))
 
     return app
 
 
-def _stream(compute: Callable[[Any, Any], Any], document: Any,
+def _stream(compute: Callable[[Any, Any], Any], setup: ArmSetup,
             slots: threading.BoundedSemaphore) -> Iterator[str]:
-    """Run ``compute(document, progress)`` in a worker thread and yield its progress, then its
-    answer."""
+    """Run ``compute(setup, progress)`` (the arm built once, when the request was checked) in a
+    worker thread and yield its progress, then its answer."""
     lines: queue.Queue[dict[str, Any] | None] = queue.Queue()
 
     def progress(label: str) -> Callable[[int, int], None]:
@@ -463,7 +454,7 @@ def _stream(compute: Callable[[Any, Any], Any], document: Any,
     def work() -> None:
         try:
             with slots:
-                lines.put({"result": finite_json(compute(document, progress))})
+                lines.put({"result": finite_json(compute(setup, progress))})
         except ConfigError as exc:
             lines.put({"error": "invalid arm document", "issues": _issues_json(exc.issues)})
         finally:
